@@ -1,0 +1,62 @@
+#!/usr/bin/env python3
+"""Set-up and entry points for a fresh machine with only python3.
+
+    python3 dev.py run    # create .venv, install fingerflow, run the main job (headless)
+    python3 dev.py test   # create .venv, install fingerflow[dev], run ruff, mypy and pytest
+
+Extra arguments after the command go to the main job or to pytest.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import venv
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+VENV = ROOT / ".venv"
+BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
+MAIN_JOB = ["fingerflow", "reach"]
+
+
+def sh(*args: str) -> None:
+    print("+", " ".join(args), flush=True)
+    subprocess.run(args, cwd=ROOT, check=True)
+
+
+def ensure_venv(extras: str) -> None:
+    if not (BIN / "python").exists():
+        venv.EnvBuilder(with_pip=True).create(VENV)
+    stamp = VENV / f".installed-{extras or 'base'}"
+    inputs = [ROOT / "pyproject.toml"]
+    if not stamp.exists() or any(p.stat().st_mtime > stamp.stat().st_mtime for p in inputs):
+        sh(str(BIN / "python"), "-m", "pip", "install", "--quiet", "--upgrade", "pip")
+        target = f".[{extras}]" if extras else "."
+        sh(str(BIN / "python"), "-m", "pip", "install", "--quiet", "-e", target)
+        stamp.touch()
+
+
+def main(argv: list[str]) -> int:
+    if not argv or argv[0] not in ("run", "test"):
+        print(__doc__)
+        return 2
+    command, rest = argv[0], argv[1:]
+    try:
+        if command == "run":
+            ensure_venv("")
+            sh(str(BIN / MAIN_JOB[0]), *MAIN_JOB[1:], *rest)
+        else:
+            ensure_venv("dev")
+            sh(str(BIN / "ruff"), "check", ".")
+            sh(str(BIN / "ruff"), "format", "--check", ".")
+            sh(str(BIN / "mypy"))
+            sh(str(BIN / "python"), "-m", "pytest", *rest)
+    except subprocess.CalledProcessError as error:
+        return error.returncode or 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

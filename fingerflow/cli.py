@@ -1,0 +1,137 @@
+"""The ``fingerflow`` command line. Every command that prints figures takes ``--json``:
+its last stdout line is then one JSON object with those figures."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from fingerflow._yaml import ConfigError
+from fingerflow.controller import FingerFlow
+
+Command = Callable[[argparse.Namespace], dict[str, Any]]
+
+
+def _controller(args: argparse.Namespace) -> FingerFlow:
+    return FingerFlow.from_yaml(args.params) if args.params else FingerFlow.default()
+
+
+def _table(rows: dict[str, Any]) -> str:
+    width = max(len(k) for k in rows)
+    lines = []
+    for key, value in rows.items():
+        text = f"{value:.6g}" if isinstance(value, float) else str(value)
+        lines.append(f"{key:<{width}}  {text}")
+    return "\n".join(lines)
+
+
+def cmd_bench_step(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.bench import bench_step
+
+    return bench_step(_controller(args), repeats=args.repeats, batch=args.batch)
+
+
+def cmd_verify(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.verify import sweep
+
+    report = sweep(
+        _controller(args),
+        configurations=args.configurations,
+        starts=args.starts,
+        seed=args.seed,
+        dt=args.dt,
+        duration=args.duration,
+    ).as_dict()
+    failures = list(report.pop("failures"))  # type: ignore[call-overload]
+    for failure in failures:
+        print("failure:", json.dumps(failure))
+    report["failures_listed"] = len(failures)
+    return report
+
+
+def cmd_reach(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.kinematic import random_rotation, reach
+
+    ff = _controller(args)
+    rng = np.random.default_rng(args.seed)
+    distances, angles, fingers = [], [], []
+    for _ in range(args.trials):
+        while True:
+            start = ff.attractor + rng.uniform(-0.35, 0.35, 3)
+            if not ff.hull(ff.params.hand_cage).contains(start[None])[0]:
+                break
+        out = reach(
+            ff,
+            start,
+            random_rotation(rng),
+            duration=args.duration,
+            close_fingers=not args.cage,
+            finger_time_constant=args.finger_lag,
+        )
+        distances.append(out.position_error_m)
+        angles.append(out.rotation_error_deg)
+        fingers.append(out.finger_error_rad)
+    d = np.array(distances)
+    return {
+        "trials": args.trials,
+        "fingers": "cage" if args.cage else f"closing, lag {args.finger_lag} s",
+        "within_1cm": int((d <= 0.01).sum()),
+        "median_distance_m": float(np.median(d)),
+        "max_distance_m": float(d.max()),
+        "max_rotation_error_deg": float(max(angles)),
+        "max_finger_error_rad": float(max(fingers)),
+    }
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="fingerflow", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    def add(name: str, help_text: str, func: Command, parent: Any = sub) -> argparse.ArgumentParser:
+        p: argparse.ArgumentParser = parent.add_parser(name, help=help_text, description=help_text)
+        p.add_argument("--json", action="store_true", help="end with one JSON line of the figures")
+        p.add_argument("--params", help="Finger Flow parameter YAML (default: the paper's)")
+        p.set_defaults(func=func)
+        return p
+
+    bench = sub.add_parser("bench", help="timing benchmarks").add_subparsers(dest="bench", required=True)
+    p = add("step", "time ff.step, ff.object_flow and the batch flow", cmd_bench_step, bench)
+    p.add_argument("--repeats", type=int, default=5000)
+    p.add_argument("--batch", type=int, default=20000)
+
+    p = add("verify", "O1/O2 sweep: integrate the flow from random starts (Theorems 1-2)", cmd_verify)
+    p.add_argument("--configurations", type=int, default=20)
+    p.add_argument("--starts", type=int, default=2000)
+    p.add_argument("--seed", type=int, default=None)
+    p.add_argument("--dt", type=float, default=2e-3)
+    p.add_argument("--duration", type=float, default=10.0)
+
+    p = add("reach", "kinematic closed loop: a free-flying hand grasps a stationary object", cmd_reach)
+    p.add_argument("--trials", type=int, default=20)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--duration", type=float, default=5.0)
+    p.add_argument("--finger-lag", type=float, default=0.05, help="finger time constant [s]")
+    p.add_argument("--cage", action="store_true", help="hold the fingers in the hand cage")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        figures = args.func(args)
+    except (ConfigError, ValueError) as error:
+        print(f"fingerflow: error: {error}", file=sys.stderr)
+        return 2
+    print(_table(figures))
+    if args.json:
+        print(json.dumps(figures))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,156 @@
+"""The controller API: one call per control tick turns the tracked object into references.
+
+Algorithm 1 of the paper, with the finger law of Sec. 5:
+
+1. pose the hull with the measured finger joints (App. A);
+2. the semi-tangent flow of the object ``f_t(x)`` (Eq. (18));
+3. the orientation regulator ``ω_r`` (Eq. (20));
+4. reverse the flow for the hand, ``v_r = -f_t(x)`` (Eq. (19)). Eq. (19) holds for the hand
+   point at the object; the hand origin's velocity is ``v_r - ω_r × x``, which we use by
+   default (``compensate_rotation``) so that the object's motion relative to the hand is
+   exactly ``f_t`` while the hand turns (``ẋ = -v - ω × x``). The paper maps ``v_r`` itself
+   (``compensate_rotation: false``); then turning the hand moves the object by ``-ω × x``
+   and the guarantees of Theorems 1-2 hold only once the orientation has converged;
+5. the body twist ``χ_r = [v_r; ω_r]`` (Eq. (21)), plus the object's twist ``χ_o`` if known;
+6. the finger references ``q_{f,r}`` (Eq. (32)-(33)).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from fingerflow._checks import FloatArray, as_array
+from fingerflow._yaml import ConfigError
+from fingerflow.fingers import closing_ratio, finger_targets
+from fingerflow.flow import Region, semi_tangent_flow
+from fingerflow.hull import HandHull
+from fingerflow.orientation import co_stiffness, nearest_rotation, orientation_regulator
+from fingerflow.params import FingerFlowParams
+
+
+def _frozen(array: FloatArray) -> FloatArray:
+    array.flags.writeable = False
+    return array
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """References of one control tick (read-only arrays).
+
+    Attributes:
+        hand_twist: ``[v; ω]`` (6,) [m/s, rad/s], the hand's body twist in ``{H}`` (Eq. (21)).
+        finger_targets: ``q_{f,r}`` (n_finger_joints,) [rad] (Eq. (32)).
+        object_velocity: ``f_t(x)`` (3,) [m/s], the object's reference in ``{H}`` (Eq. (18)).
+        region: which law applied (:class:`~fingerflow.flow.Region`).
+        gamma: ``Γ`` at the object. eta: ``η``. angle: ``γ`` [rad]. closing: ``ε``.
+        saturated: whether the twist was scaled down (as a whole) to the speed bounds.
+    """
+
+    hand_twist: FloatArray
+    finger_targets: FloatArray
+    object_velocity: FloatArray
+    region: Region
+    gamma: float
+    eta: float
+    angle: float
+    closing: float
+    saturated: bool
+
+
+class FingerFlow:
+    """Finger Flow: reactive reach-while-grasp references for an arm and a multi-fingered hand."""
+
+    def __init__(self, params: FingerFlowParams) -> None:
+        self.params = params
+        self._g = co_stiffness(params.stiffness)
+        hull = self.hull(params.hand_cage)
+        palm_gap = params.flow.attractor_height - (hull.params.palm_height + hull.half_width)
+        if palm_gap <= 0.0:
+            raise ConfigError(
+                f"attractor: x3* = {params.flow.attractor_height} m lies inside the extended palm "
+                f"(its top is at {params.flow.attractor_height - palm_gap:.4f} m); raise it or lower hull.palm.height"
+            )
+
+    @staticmethod
+    def default() -> FingerFlow:
+        """Finger Flow with the paper's parameters (Table D.9) and the neoDavid hull."""
+        return FingerFlow(FingerFlowParams.default())
+
+    @staticmethod
+    def from_yaml(path: str | Path) -> FingerFlow:
+        return FingerFlow(FingerFlowParams.from_yaml(path))
+
+    @property
+    def attractor(self) -> FloatArray:
+        """``x*`` (3,) [m] in ``{H}``."""
+        return np.array([0.0, 0.0, self.params.flow.attractor_height])
+
+    def hull(self, q_fingers: FloatArray) -> HandHull:
+        """The hull posed at ``q_fingers``, inflated by the object radius (Eq. (A.13))."""
+        return HandHull(self.params.hull, q_fingers, self.params.object_radius)
+
+    def object_flow(self, x: FloatArray, q_fingers: FloatArray) -> FloatArray:
+        """``f_t(x)`` (3,) [m/s] of Eq. (18) for one object position ``x`` (3,) [m] in ``{H}``."""
+        point = as_array("x", x, (3,))
+        result: FloatArray = self.object_flow_batch(point[None, :], q_fingers)[0]
+        return result
+
+    def object_flow_batch(self, points: FloatArray, q_fingers: FloatArray) -> FloatArray:
+        """``f_t`` (N, 3) [m/s] at the rows of ``points`` (N, 3) [m], one hull for all."""
+        pts = as_array("points", points, (None, 3))
+        return semi_tangent_flow(self.hull(q_fingers), pts, self.params.flow).velocity
+
+    def step(
+        self,
+        object_position: FloatArray,
+        object_rotation: FloatArray,
+        q_fingers: FloatArray,
+        object_twist: FloatArray | None = None,
+    ) -> StepResult:
+        """References for one tick.
+
+        Args:
+            object_position: ``x`` (3,) [m], the object's centre in ``{H}``.
+            object_rotation: ``ᴴR_O`` (3, 3); a matrix that is not a rotation is replaced by
+                the nearest rotation.
+            q_fingers: measured finger joints (n_finger_joints,) [rad].
+            object_twist: optional ``χ_o`` (6,) [m/s, rad/s], the object's twist in ``{H}``,
+                added as feed-forward (Sec. 4.3.2).
+        """
+        p = self.params
+        x = as_array("object_position", object_position, (3,))
+        rotation = as_array("object_rotation", object_rotation, (3, 3))
+        q = as_array("q_fingers", q_fingers, (p.hull.n_finger_joints,))
+        if np.abs(rotation.T @ rotation - np.eye(3)).max() > 1e-9:
+            rotation = nearest_rotation(rotation)
+        field = semi_tangent_flow(self.hull(q), x[None, :], p.flow)
+        velocity = field.velocity[0]
+        omega = orientation_regulator(rotation, p.desired_rotation, self._g)
+        linear = -velocity - np.cross(omega, x) if p.compensate_rotation else -velocity
+        twist = np.concatenate([linear, omega])
+        if object_twist is not None:
+            twist += as_array("object_twist", object_twist, (6,))
+        # one factor for the whole twist keeps the object's relative motion along f_t
+        scale = min(
+            1.0,
+            p.max_linear_speed / max(float(np.linalg.norm(twist[:3])), 1e-300),
+            p.max_angular_speed / max(float(np.linalg.norm(twist[3:])), 1e-300),
+        )
+        saturated = scale < 1.0
+        if saturated:
+            twist *= scale
+        epsilon = float(closing_ratio(x - self.attractor, p.finger_gain))
+        return StepResult(
+            hand_twist=_frozen(twist),
+            finger_targets=_frozen(finger_targets(epsilon, p.hand_cage, p.power_grasp)),
+            object_velocity=_frozen(velocity.copy()),
+            region=Region(int(field.region[0])),
+            gamma=float(field.gamma[0]),
+            eta=float(field.eta[0]),
+            angle=float(field.angle[0]),
+            closing=epsilon,
+            saturated=saturated,
+        )

@@ -1,0 +1,29 @@
+# Finger Flow parameters: the paper's Table D.9 unless marked.
+hull: neodavid_hull.yaml         # path relative to this file, or an inline mapping
+object_radius: 0.025             # r_o [m]: the 5 cm ketchup bottle (Sec. 6)
+attractor: [0.0, 0.0, 0.02]      # x* [m]
+gain: [5.0, 5.0, 3.0]            # A = diag(a1, a1, a3) [1/s], Eq. (10)
+sigma1: 0.01                     # σ1 of Eq. (B.14)
+gamma0: 150.0                    # Γ0 of Eq. (B.14)
+eta_form: renormalised           # renormalised (η = 1 on the boundary) | paper
+s1_blend: 1.0                    # κ: blend of the rotation to zero at s_1 (ours; 0 = off)
+desired_rotation:                # ᴴR_d = R_x(π/2)
+  axis: [1.0, 0.0, 0.0]
+  angle_deg: 90.0
+stiffness: [20.0, 20.0, 20.0]    # K of Eq. (20) [1/s] (not in the paper: ours)
+finger_gain: [80.0, 1.0, 260.0]  # Q_f of Eq. (33) [1/m^2]
+hand_cage:                       # q_{f,o} [rad]
+  thumb:  [-0.524, 0.524, 0.0, 0.0]
+  index:  [0.0, 0.524, 0.0, 0.0]
+  middle: [0.0, 0.524, 0.0, 0.0]
+  ring:   [0.0, 0.524, 0.0, 0.0]
+  little: [0.0, 0.524, 0.0, 0.0]
+power_grasp:                     # q_{f,d} [rad]
+  thumb:  [0.45, 0.5, 0.5, 0.5]
+  index:  [0.0, 0.5, 1.0, 1.0]
+  middle: [0.0, 0.5, 1.0, 1.0]
+  ring:   [0.0, 0.5, 1.0, 1.0]
+  little: [0.0, 0.7, 0.5, 0.5]
+max_linear_speed: 3.0            # [m/s] safety bound on |v| (ours)
+max_angular_speed: 6.0           # [rad/s] safety bound on |ω| (ours)
+compensate_rotation: true        # v = -f_t - ω × x, so the object moves by f_t in {H} (ours; paper: false)

@@ -1,0 +1,97 @@
+"""A kinematic closed loop: a free-flying hand frame that follows Finger Flow exactly.
+
+The simplest plant there is: the hand's pose integrates the body twist of each step
+(``ᵂṗ_H = ᵂR_H v``, ``ᵂṘ_H = ᵂR_H [ω]×``), the object is stationary in the world, and the fingers
+either stay in the hand cage or track ``finger_targets`` with a first-order lag. It checks the
+method end to end without arm, IK or physics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fingerflow._checks import FloatArray
+from fingerflow.controller import FingerFlow
+from fingerflow.flow import Region
+
+
+def exp_so3(omega: FloatArray) -> FloatArray:
+    """``exp([ω]×)``, Rodrigues' formula (Eq. (12)) with the rotation vector ``ω`` [rad]."""
+    angle = float(np.linalg.norm(omega))
+    k = np.array([[0.0, -omega[2], omega[1]], [omega[2], 0.0, -omega[0]], [-omega[1], omega[0], 0.0]])
+    if angle < 1e-12:
+        result: FloatArray = np.eye(3) + k
+        return result
+    rotation: FloatArray = np.eye(3) + np.sin(angle) / angle * k + (1.0 - np.cos(angle)) / angle**2 * (k @ k)
+    return rotation
+
+
+@dataclass(frozen=True)
+class ReachOutcome:
+    """End of one kinematic reach: the object's final pose error and the fingers' state."""
+
+    position_error_m: float
+    rotation_error_deg: float
+    finger_error_rad: float
+    final_region: Region
+    time_s: float
+
+
+def reach(
+    ff: FingerFlow,
+    object_position: FloatArray,
+    object_rotation: FloatArray,
+    duration: float = 6.0,
+    dt: float = 1e-3,
+    close_fingers: bool = False,
+    finger_time_constant: float = 0.05,
+) -> ReachOutcome:
+    """Run the loop from an object pose given in the initial hand frame ``{H}`` (the world).
+
+    Args:
+        close_fingers: fingers track ``finger_targets`` (lag ``finger_time_constant`` [s])
+            instead of holding the hand cage.
+    """
+    p = ff.params
+    hand_r = np.eye(3)
+    hand_p = np.zeros(3)
+    obj_p = np.asarray(object_position, dtype=float)
+    obj_r = np.asarray(object_rotation, dtype=float)
+    q = p.hand_cage.copy()
+    region = Region.CONE
+    steps = round(duration / dt)
+    for _ in range(steps):
+        x = hand_r.T @ (obj_p - hand_p)
+        out = ff.step(x, hand_r.T @ obj_r, q)
+        region = out.region
+        v, w = out.hand_twist[:3], out.hand_twist[3:]
+        hand_p = hand_p + hand_r @ v * dt
+        hand_r = hand_r @ exp_so3(w * dt)
+        if close_fingers:
+            q = q + (out.finger_targets - q) * min(1.0, dt / finger_time_constant)
+    x = hand_r.T @ (obj_p - hand_p)
+    rel = hand_r.T @ obj_r @ p.desired_rotation.T
+    cos = np.clip(0.5 * (np.trace(rel) - 1.0), -1.0, 1.0)
+    return ReachOutcome(
+        position_error_m=float(np.linalg.norm(x - ff.attractor)),
+        rotation_error_deg=float(np.rad2deg(np.arccos(cos))),
+        finger_error_rad=float(np.abs(q - p.power_grasp).max()),
+        final_region=region,
+        time_s=steps * dt,
+    )
+
+
+def random_rotation(rng: np.random.Generator) -> FloatArray:
+    """A rotation drawn uniformly on SO(3) (from a uniform unit quaternion)."""
+    w, x, y, z = rng.normal(size=4) / 1.0
+    n = np.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w / n, x / n, y / n, z / n
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )

@@ -1,0 +1,136 @@
+"""Parameters of Finger Flow (Table D.9 defaults), loaded from YAML and validated."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fingerflow._checks import FloatArray
+from fingerflow._yaml import ConfigError, Fields, load_mapping
+from fingerflow.flow import FlowParams
+from fingerflow.hull_params import DATA, HullParams
+from fingerflow.transition import ETA_FORMS
+
+FINGERS = ("thumb", "index", "middle", "ring", "little")
+
+
+def axis_angle(axis: FloatArray, angle: float) -> FloatArray:
+    """Rodrigues' formula, Eq. (12): ``R = I + sin γ [n]× + (1 - cos γ) [n]×²``."""
+    n = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    k = np.array([[0.0, -n[2], n[1]], [n[2], 0.0, -n[0]], [-n[1], n[0], 0.0]])
+    result: FloatArray = np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
+    return result
+
+
+@dataclass(frozen=True)
+class FingerFlowParams:
+    """Everything Finger Flow needs besides the measured state.
+
+    Attributes:
+        flow: the translational flow (``A``, ``x*``, ``σ_1``, ``Γ_0``, ...).
+        hull: the hand hull.
+        object_radius: ``r_o`` [m] (Assumption 1), inflates the hull (Eq. (A.13)).
+        desired_rotation: ``ᴴR_d``, the object's desired orientation in ``{H}``.
+        stiffness: ``K = diag(k_1, k_2, k_3)`` [1/s] of the orientation regulator (Eq. (20)).
+            Not in the paper; the default ``20`` makes orientation (rate ``k/2 = 10``) twice
+            as fast as translation (``a_1 = 5``), as Sec. 4.3.2 asks.
+        finger_gain: ``Q_f`` diagonal [1/m²] (Eq. (33)).
+        hand_cage, power_grasp: ``q_{f,o}``, ``q_{f,d}`` [rad] (Eq. (32)).
+        compensate_rotation: send ``v = -f_t(x) - ω × x`` instead of ``-f_t(x)``, so the
+            object's motion relative to the turning hand is ``f_t`` (ours; paper: false).
+        max_linear_speed, max_angular_speed: norms [m/s], [rad/s] above which the whole hand
+            twist is scaled down by one factor (a safety bound of ours).
+    """
+
+    flow: FlowParams = field(default_factory=FlowParams)
+    hull: HullParams = field(default_factory=HullParams.default)
+    object_radius: float = 0.025
+    desired_rotation: FloatArray = field(default_factory=lambda: axis_angle(np.array([1.0, 0, 0]), np.pi / 2))
+    stiffness: FloatArray = field(default_factory=lambda: np.full(3, 20.0))
+    finger_gain: FloatArray = field(default_factory=lambda: np.array([80.0, 1.0, 260.0]))
+    hand_cage: FloatArray = field(default_factory=lambda: np.zeros(20))
+    power_grasp: FloatArray = field(default_factory=lambda: np.zeros(20))
+    compensate_rotation: bool = True
+    max_linear_speed: float = 3.0
+    max_angular_speed: float = 6.0
+
+    def with_changes(self, **changes: Any) -> FingerFlowParams:
+        return replace(self, **changes)
+
+    @staticmethod
+    def default() -> FingerFlowParams:
+        return FingerFlowParams.from_yaml(DATA / "finger_flow.yaml")
+
+    @staticmethod
+    def from_yaml(path: str | Path) -> FingerFlowParams:
+        """Load a parameter file. ``hull`` is a mapping or a path relative to the file."""
+        file = Path(path)
+        return FingerFlowParams.from_dict(load_mapping(file), base=file.parent)
+
+    @staticmethod
+    def from_dict(data: Any, base: Path = DATA) -> FingerFlowParams:
+        f = Fields(data, "")
+        raw_hull = f.raw("hull")
+        if isinstance(raw_hull, str):
+            hull = HullParams.from_yaml(base / raw_hull)
+        else:
+            hull = HullParams.from_dict(raw_hull, where="hull")
+        attractor = f.vector("attractor", 3)
+        if attractor[0] != 0.0 or attractor[1] != 0.0:
+            raise ConfigError(f"attractor: must lie on the hand axis (0, 0, x3*), got {list(attractor)}")
+        gain = f.vector("gain", 3)
+        if gain[0] != gain[1] or not gain[0] >= gain[2] > 0.0:
+            raise ConfigError(f"gain: must be [a1, a1, a3] with a1 >= a3 > 0 (Eq. (4), (10)), got {list(gain)}")
+        flow = FlowParams(
+            a1=float(gain[0]),
+            a3=float(gain[2]),
+            attractor_height=float(attractor[2]),
+            sigma1=f.number("sigma1", minimum=0.0, exclusive=True),
+            gamma0=f.number("gamma0", minimum=0.0),
+            eta_form=f.text("eta_form", ETA_FORMS, "renormalised"),
+            s1_blend=f.number("s1_blend", 1.0, minimum=0.0),
+        )
+        rot = Fields(f.raw("desired_rotation"), "desired_rotation")
+        axis = rot.vector("axis", 3)
+        if np.linalg.norm(axis) == 0.0:
+            raise ConfigError(f"desired_rotation.axis: must be non-zero, got {list(axis)}")
+        desired = axis_angle(axis, np.deg2rad(rot.number("angle_deg")))
+        rot.done()
+        stiffness = f.vector("stiffness", 3)
+        finger_gain = f.vector("finger_gain", 3)
+        for name, values in (("stiffness", stiffness), ("finger_gain", finger_gain)):
+            if np.any(values <= 0.0):
+                raise ConfigError(f"{name}: every entry must be > 0, got {list(values)}")
+        params = FingerFlowParams(
+            flow=flow,
+            hull=hull,
+            object_radius=f.number("object_radius", minimum=0.0),
+            desired_rotation=desired,
+            stiffness=stiffness,
+            finger_gain=finger_gain,
+            hand_cage=_finger_vector(f, "hand_cage", hull.n_finger_joints),
+            power_grasp=_finger_vector(f, "power_grasp", hull.n_finger_joints),
+            compensate_rotation=f.flag("compensate_rotation", True),
+            max_linear_speed=f.number("max_linear_speed", 3.0, minimum=0.0, exclusive=True),
+            max_angular_speed=f.number("max_angular_speed", 6.0, minimum=0.0, exclusive=True),
+        )
+        f.done()
+        return params
+
+
+def _finger_vector(f: Fields, key: str, size: int) -> FloatArray:
+    """A finger configuration: a flat list, or a mapping finger name → its 4 joints."""
+    raw = f.raw(key)
+    if isinstance(raw, dict):
+        fields = Fields(raw, f.where(key))
+        names = [n for n in FINGERS if fields.has(n)]
+        values = np.concatenate([fields.vector(n, 4) for n in names]) if names else np.zeros(0)
+        fields.done()
+    else:
+        values = f.vector(key, None)
+    if values.size != size:
+        raise ConfigError(f"{f.where(key)}: must give {size} finger joints, got {values.size}")
+    return values

@@ -1,0 +1,294 @@
+"""The hull's generatrix on a half-plane: a planar kinematic tree of primitive shapes.
+
+On the half-plane at angle ``α`` the planar coordinates are ``z = (z1, z2)`` with ``z1``
+the distance from the hand axis and ``z2 = x3`` (Eq. (14)). The tree (App. A.3, Fig. A.32)
+is a palm segment from ``(0, h)`` to the static point ``p_0 = (r_p, h)``, then three links
+at the estimated joint angles ``q̂_j`` (Eq. (A.10)):
+
+    p_j = p_0 + Σ_{i≤j} a_i [cos θ_i, sin θ_i],   θ_i = Σ_{k≤i} q̂_k,
+    a_1 = l̂_1, a_2 = l̂_2, a_3 = ½(m + 1) l̂_3                        (A.12)
+
+thickened to the half-width ``w = ½ m l_{w,0}`` (Eq. (A.13)-(A.14)), with a sector (disc) at
+each joint and the fingertip ellipse of Eq. (A.15), semi-axes ``½ m l̂_3`` and ``w``, centred at
+``p_{c,3} = ½ (p_2 + p_3)`` (A.11). The solid is the union of eight primitives:
+
+    palm slab, disc p_0, link-1 slab, disc p_1, link-2 slab, disc p_2,
+    link-3 slab (p_2 to p_{c,3}), tip ellipse (beyond p_{c,3})
+
+Each primitive ``i`` has the metric of Eq. (B.15): ``Γ_i = (d_i / w)²`` for slabs (``d_i`` the
+distance to the link line) and discs (distance to the joint), ``(z - p_{c,3})ᵀ Q_t (z - p_{c,3})``
+for the tip. ``Γ = min_i Γ_i`` is 1 on the boundary, below 1 inside. Every function here
+is vectorised: one profile and one point per row.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+
+from fingerflow._checks import FloatArray
+from fingerflow.hull_params import HullParams
+
+TWO_PI = 2.0 * np.pi
+# Neighbouring primitives agree on their shared perpendicular (same Γ, same normal); letting
+# them overlap by a rounding error keeps points exactly on it from falling between both.
+_OVERLAP = 1e-9
+
+
+class Feature(IntEnum):
+    """The primitive nearest to a point, by the metric Γ (diagnostics and tests)."""
+
+    PALM = 0
+    JOINT_0 = 1
+    LINK_1 = 2
+    JOINT_1 = 3
+    LINK_2 = 4
+    JOINT_2 = 5
+    LINK_3 = 6
+    TIP = 7
+
+
+def knot_joints(params: HullParams, q_fingers: FloatArray) -> FloatArray:
+    """Estimated joints at each knot, ``q̂^k`` (K, 3), bounded to ``[q_min, q_max]`` (App. A.2)."""
+    values = np.full((len(params.knots), 3), params.joint_min)
+    for k, knot in enumerate(params.knots):
+        if knot.joints is not None:
+            values[k] = q_fingers[list(knot.joints)]
+    bounded: FloatArray = np.clip(values, params.joint_min, params.joint_max)
+    return bounded
+
+
+def interpolate(alpha: FloatArray, knot_alpha: FloatArray, knot_values: FloatArray) -> FloatArray:
+    """Cubic Hermite interpolation in ``α`` with zero end slopes, Eq. (A.8)-(A.9) per NOTES.
+
+    ``v(α) = v_k + (v_{k+1} - v_k)(3t² - 2t³)``, ``t = (α - α_k)/(α_{k+1} - α_k)``; the last
+    interval wraps to ``α_0 + 2π``. Args: ``alpha`` (N,) [rad], ``knot_alpha`` (K,),
+    ``knot_values`` (K, 3). Returns (N, 3).
+    """
+    a = np.mod(alpha, TWO_PI)
+    a = np.where(a < knot_alpha[0], a + TWO_PI, a)
+    ext = np.append(knot_alpha, knot_alpha[0] + TWO_PI)
+    k = np.clip(np.searchsorted(ext, a, side="right") - 1, 0, len(knot_alpha) - 1)
+    t = (a - ext[k]) / (ext[k + 1] - ext[k])
+    h = (t * t * (3.0 - 2.0 * t))[:, None]
+    nxt = (k + 1) % len(knot_alpha)
+    result: FloatArray = np.asarray(knot_values[k] + (knot_values[nxt] - knot_values[k]) * h, dtype=np.float64)
+    return result
+
+
+@dataclass(frozen=True)
+class Profile:
+    """Posed planar trees, one per row (all arrays (N,) unless noted).
+
+    Attributes:
+        half_width: ``w = ½ m l_{w,0}`` [m] (scalar).
+        palm_radius, palm_height: ``p_0 = (palm_radius, palm_height)`` [m] (scalars).
+        joints: ``q̂`` (N, 3) [rad]; lengths: ``l̂`` (N, 3) [m].
+        px, py: joint positions ``p_0, p_1, p_2`` (N, 3) [m].
+        ux, uy: unit directions of links 1..3 (N, 3).
+        link: lengths of the link-1, link-2 and link-3 slabs (N, 3) [m].
+        tip_x, tip_y: centre ``p_{c,3}`` of the tip ellipse [m]; tip_a: its semi-axis along
+            link 3, ``½ m l̂_3`` [m] (the other semi-axis is ``w``).
+    """
+
+    half_width: float
+    palm_radius: float
+    palm_height: float
+    joints: FloatArray
+    lengths: FloatArray
+    px: FloatArray
+    py: FloatArray
+    ux: FloatArray
+    uy: FloatArray
+    link: FloatArray
+    tip_x: FloatArray
+    tip_y: FloatArray
+    tip_a: FloatArray
+
+
+def inflation_factor(params: HullParams, object_radius: float) -> float:
+    """``m`` of Eq. (A.13), generalised: ``m = (l_{w,0} + 2 κ r_o) / l_{w,0}`` (κ = ½ is the paper's)."""
+    return (params.thickness + 2.0 * params.inflation * object_radius) / params.thickness
+
+
+def build_profile(params: HullParams, m: float, joints: FloatArray, lengths: FloatArray) -> Profile:
+    """Forward kinematics of the planar tree, Eq. (A.10)-(A.15), for (N, 3) joints and lengths."""
+    theta = np.cumsum(joints, axis=1)
+    ux, uy = np.cos(theta), np.sin(theta)
+    a = lengths.copy()
+    a[:, 2] *= 0.5 * (m + 1.0)
+    px = np.empty_like(a)
+    py = np.empty_like(a)
+    px[:, 0] = params.palm_radius
+    py[:, 0] = params.palm_height
+    px[:, 1] = px[:, 0] + a[:, 0] * ux[:, 0]
+    py[:, 1] = py[:, 0] + a[:, 0] * uy[:, 0]
+    px[:, 2] = px[:, 1] + a[:, 1] * ux[:, 1]
+    py[:, 2] = py[:, 1] + a[:, 1] * uy[:, 1]
+    link = np.stack([a[:, 0], a[:, 1], 0.5 * a[:, 2]], axis=1)
+    return Profile(
+        half_width=0.5 * m * params.thickness,
+        palm_radius=params.palm_radius,
+        palm_height=params.palm_height,
+        joints=joints,
+        lengths=lengths,
+        px=px,
+        py=py,
+        ux=ux,
+        uy=uy,
+        link=link,
+        tip_x=px[:, 2] + link[:, 2] * ux[:, 2],
+        tip_y=py[:, 2] + link[:, 2] * uy[:, 2],
+        tip_a=0.5 * m * lengths[:, 2],
+    )
+
+
+@dataclass(frozen=True)
+class Nearest:
+    """Metric, outward normal and slope ``|∇_z Γ|`` [1/m] of the nearest primitive (arrays (N,))."""
+
+    gamma: FloatArray
+    nx: FloatArray
+    ny: FloatArray
+    slope: FloatArray
+    feature: np.ndarray
+    outer: np.ndarray
+
+
+def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
+    """``Γ(z)`` of Eq. (B.15) and the outward normal of Eq. (B.2)-(B.5) at the nearest primitive.
+
+    The normal of a slab is ``±R(-π/2) l`` (Eq. (B.3)), of a disc the radial direction
+    (Eq. (B.4), centred at the joint), of the tip ``Q_t (z - p_{c,3})`` normalised (Eq. (B.5)).
+    ``outer`` is true on the convex (back) side of the chain, where the paper's regions
+    ``R_r``, ``R_c``, ``R_t`` lie; false on the palmar (inner) side of the links.
+    """
+    w = profile.half_width
+    inv_w2 = 1.0 / (w * w)
+    n = zx.shape[0]
+    gam = np.empty((n, 8))
+    slope = np.empty((n, 8))
+    nx = np.empty((n, 8))
+    ny = np.empty((n, 8))
+    outer = np.ones((n, 8), dtype=bool)
+
+    # palm slab from (0, h) to p_0, direction +z1: outward normal of the back is -z2
+    d = profile.palm_height - zy
+    gam[:, 0] = np.where(zx <= profile.palm_radius * (1.0 + _OVERLAP), d * d * inv_w2, np.inf)
+    slope[:, 0] = 2.0 * np.abs(d) * inv_w2
+    side = np.where(d >= 0.0, 1.0, -1.0)
+    nx[:, 0] = 0.0
+    ny[:, 0] = -side
+    outer[:, 0] = d >= 0.0
+
+    for j in range(3):
+        # disc at joint p_j
+        rx = zx - profile.px[:, j]
+        ry = zy - profile.py[:, j]
+        r2 = rx * rx + ry * ry
+        r = np.sqrt(r2)
+        safe = np.where(r > 0.0, r, 1.0)
+        col = 2 * j + 1
+        gam[:, col] = r2 * inv_w2
+        slope[:, col] = 2.0 * r * inv_w2
+        nx[:, col] = np.where(r > 0.0, rx / safe, 0.0)
+        ny[:, col] = np.where(r > 0.0, ry / safe, -1.0)
+        # slab of link j+1 from p_j; outward normal of the back R(-π/2) l = (l_y, -l_x)
+        lx = profile.ux[:, j]
+        ly = profile.uy[:, j]
+        t = (rx * lx + ry * ly) / profile.link[:, j]
+        d = rx * ly - ry * lx
+        col = 2 * j + 2
+        gam[:, col] = np.where((t >= -_OVERLAP) & (t <= 1.0 + _OVERLAP), d * d * inv_w2, np.inf)
+        slope[:, col] = 2.0 * np.abs(d) * inv_w2
+        side = np.where(d >= 0.0, 1.0, -1.0)
+        nx[:, col] = side * ly
+        ny[:, col] = -side * lx
+        outer[:, col] = d >= 0.0
+
+    # fingertip ellipse, Eq. (A.15), beyond the perpendicular through its centre
+    lx = profile.ux[:, 2]
+    ly = profile.uy[:, 2]
+    rx = zx - profile.tip_x
+    ry = zy - profile.tip_y
+    s = rx * lx + ry * ly
+    h = rx * ly - ry * lx
+    inv_a2 = 1.0 / (profile.tip_a * profile.tip_a)
+    gam[:, 7] = np.where(s >= -_OVERLAP * profile.tip_a, s * s * inv_a2 + h * h * inv_w2, np.inf)
+    gs = s * inv_a2
+    gh = h * inv_w2
+    gx = gs * lx + gh * ly
+    gy = gs * ly - gh * lx
+    g = np.hypot(gx, gy)
+    slope[:, 7] = 2.0 * g
+    safe = np.where(g > 0.0, g, 1.0)
+    nx[:, 7] = np.where(g > 0.0, gx / safe, lx)
+    ny[:, 7] = np.where(g > 0.0, gy / safe, ly)
+    outer[:, 7] = h >= 0.0
+
+    feature = np.argmin(gam, axis=1)
+    rows = np.arange(n)
+    return Nearest(
+        gamma=gam[rows, feature],
+        nx=nx[rows, feature],
+        ny=ny[rows, feature],
+        slope=slope[rows, feature],
+        feature=feature,
+        outer=outer[rows, feature],
+    )
+
+
+def cone_direction(profile: Profile, z_star: float) -> tuple[FloatArray, FloatArray]:
+    """Direction ``d_1`` of the tangent line ``s_1`` from the attractor ``z* = (0, z_star)``.
+
+    ``s_1`` is the vertical line through ``z*`` rotated clockwise until it first touches the
+    hull (Sec. 4.2.1, App. B.2): the smallest clockwise angle ``β`` from ``+z2`` at which a ray
+    from ``z*`` touches a joint disc or the tip ellipse (Eq. (B.7)-(B.10) for the ellipse).
+    The slabs lie in the convex hull of the discs and the ellipse, so they never touch first.
+    ``β`` is bounded to ``[0, π/2]`` so that the cone ``R_0`` (A.16) is convex and invariant
+    (App. C.1 needs a slope ``k > 0``). Returns ``(d1x, d1y) = (sin β, cos β)``.
+    """
+    w = profile.half_width
+    n = profile.px.shape[0]
+    beta = np.full(n, np.pi)
+    for j in range(3):
+        vx = profile.px[:, j]
+        vy = profile.py[:, j] - z_star
+        dist = np.hypot(vx, vy)
+        centre = np.arctan2(vx, vy)
+        half = np.arcsin(np.clip(w / np.maximum(dist, 1e-300), 0.0, 1.0))
+        beta = np.minimum(beta, _first_touch(centre - half, centre + half, dist <= w))
+
+    # tip ellipse: tangent points from z* in the frame where the ellipse is the unit circle
+    lx = profile.ux[:, 2]
+    ly = profile.uy[:, 2]
+    rx = -profile.tip_x
+    ry = z_star - profile.tip_y
+    ua = (rx * lx + ry * ly) / profile.tip_a
+    ub = (rx * ly - ry * lx) / w
+    r2 = ua * ua + ub * ub
+    inside = r2 <= 1.0
+    r2s = np.where(inside, 2.0, r2)
+    root = np.sqrt(r2s - 1.0)
+    betas = []
+    for sign in (1.0, -1.0):
+        ta = (ua - sign * root * ub) / r2s
+        tb = (ub + sign * root * ua) / r2s
+        # back to z: p_c3 + a*ta*l + w*tb*nu, nu = (ly, -lx)
+        tx = profile.tip_x + profile.tip_a * ta * lx + w * tb * ly
+        ty = profile.tip_y + profile.tip_a * ta * ly - w * tb * lx
+        betas.append(np.arctan2(tx, ty - z_star))
+    low = np.minimum(betas[0], betas[1])
+    high = np.maximum(betas[0], betas[1])
+    beta = np.minimum(beta, _first_touch(low, high, inside))
+    beta = np.clip(beta, 0.0, 0.5 * np.pi)
+    return np.sin(beta), np.cos(beta)
+
+
+def _first_touch(low: FloatArray, high: FloatArray, contains: np.ndarray) -> FloatArray:
+    """Clockwise angle from ``+z2`` at which a ray first meets a shape seen in ``[low, high]``."""
+    straddles = (low <= 0.0) & (high >= 0.0)
+    result = np.where(low > 0.0, low, np.pi)
+    return np.where(contains | straddles, 0.0, result)

@@ -1,0 +1,39 @@
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from fingerflow.cli import main
+
+
+def _last_json(capsys: pytest.CaptureFixture[str]) -> dict:  # type: ignore[type-arg]
+    lines = capsys.readouterr().out.strip().splitlines()
+    data: dict = json.loads(lines[-1])  # type: ignore[type-arg]
+    return data
+
+
+def test_bench_step_json(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "step", "--repeats", "200", "--batch", "2000", "--json"]) == 0
+    data = _last_json(capsys)
+    for key in ("step_median_us", "step_p99_us", "flow_median_us", "batch_points_per_s"):
+        assert data[key] > 0
+
+
+def test_verify_json(capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["verify", "--configurations", "1", "--starts", "20", "--duration", "4", "--seed", "3", "--json"]
+    assert main(args) == 0
+    data = _last_json(capsys)
+    assert data["trajectories"] == 20 and data["converged"] == 20 and data["penetrated"] == 0
+
+
+def test_reach_json(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["reach", "--trials", "2", "--duration", "3", "--cage", "--json"]) == 0
+    data = _last_json(capsys)
+    assert data["trials"] == 2 and data["within_1cm"] == 2
+
+
+def test_bad_parameter_file_is_a_clear_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["reach", "--params", str(tmp_path / "missing.yaml")]) == 2
+    assert "missing.yaml" in capsys.readouterr().err

@@ -1,0 +1,116 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fingerflow import FingerFlow, Region
+from fingerflow.flow import semi_tangent_flow
+from fingerflow.verify import sample_configurations, seam_jumps
+from tests.geometry import boundary_points
+
+
+def _configs(ff: FingerFlow, rng: np.random.Generator, count: int = 4) -> list[np.ndarray]:
+    return sample_configurations(ff, count, 0.5, rng)
+
+
+def test_flow_is_tangent_on_the_boundary(ff: FingerFlow, rng: np.random.Generator) -> None:
+    checked = {Region.PALMAR: 0, Region.DORSAL: 0}
+    for q in _configs(ff, rng):
+        hull = ff.hull(q)
+        pts = boundary_points(hull, 4000, rng)
+        field = semi_tangent_flow(hull, pts, ff.params.flow)
+        normal = hull.normal(pts)
+        f = field.velocity
+        dot = np.einsum("ij,ij->i", normal, f)
+        for region in checked:
+            mask = field.region == region
+            checked[region] += int(mask.sum())
+            assert np.all(np.abs(dot[mask]) <= 1e-9 * np.linalg.norm(f[mask], axis=1) + 1e-15)
+        # on the boundary the flow keeps the linear flow's magnitude (Sec. 4.2.1, first bullet)
+        lin = np.linalg.norm(-np.array([5.0, 5.0, 3.0]) * (pts - ff.attractor), axis=1)
+        palmar = field.region == Region.PALMAR
+        assert np.allclose(np.linalg.norm(f[palmar], axis=1), lin[palmar], rtol=1e-12)
+    assert checked[Region.PALMAR] > 1000 and checked[Region.DORSAL] > 1000
+
+
+def test_flow_is_continuous_across_s1_region_borders_and_knots(ff: FingerFlow, rng: np.random.Generator) -> None:
+    for q in _configs(ff, rng, 3):
+        coarse = seam_jumps(ff, q, 20000, np.random.default_rng(rng.integers(2**32)), step=1e-10)
+        for seam in ("s1", "region_borders", "knots"):
+            assert coarse[seam] < 1e-6, (seam, coarse[seam])
+        # a true jump does not shrink with the step; these scale with it (Lipschitz)
+        fine = seam_jumps(ff, q, 20000, np.random.default_rng(0), step=1e-11)
+        again = seam_jumps(ff, q, 20000, np.random.default_rng(0), step=1e-10)
+        for seam in ("s1", "region_borders", "knots"):
+            assert fine[seam] < 0.2 * again[seam] + 1e-12, seam
+        # the dorsal plane x3 = 0 is the paper's known discontinuity: measured, not bounded
+        print(f"x3=0 relative jump: max {coarse['dorsal_plane_max']:.3f}, median {coarse['dorsal_plane_median']:.3f}")
+        assert 0.0 < coarse["dorsal_plane_max"] <= 2.0
+
+
+def test_linear_flow_in_the_cone_and_zero_inside(ff: FingerFlow, rng: np.random.Generator) -> None:
+    q = ff.params.hand_cage
+    hull = ff.hull(q)
+    pts = ff.attractor + rng.uniform(-0.5, 0.5, (20000, 3))
+    field = semi_tangent_flow(hull, pts, ff.params.flow)
+    a = np.array([5.0, 5.0, 3.0])
+    cone = field.region == Region.CONE
+    assert cone.sum() > 500
+    assert np.allclose(field.velocity[cone], -a * (pts[cone] - ff.attractor))
+    pts = rng.uniform(-0.15, 0.15, (20000, 3))
+    field = semi_tangent_flow(hull, pts, ff.params.flow)
+    inside = field.region == Region.INSIDE
+    assert inside.sum() > 500
+    assert np.all(hull.contains(pts[inside])) and np.all(field.velocity[inside] == 0.0)
+    # D_a, the axis above the attractor (Eq. (15)): the linear flow along x3
+    axis = np.array([[0.0, 0.0, h] for h in np.linspace(0.021, 0.5, 50)])
+    v = ff.object_flow_batch(axis, q)
+    assert np.allclose(v, -a * (axis - ff.attractor))
+
+
+def test_palmar_flow_stays_in_its_dynamic_plane(ff: FingerFlow, rng: np.random.Generator) -> None:
+    q = ff.params.hand_cage
+    pts = ff.attractor + rng.uniform(-0.5, 0.5, (5000, 3))
+    pts = pts[pts[:, 2] >= 0]
+    v = ff.object_flow_batch(pts, q)
+    tangential = np.stack([-pts[:, 1], pts[:, 0]], axis=1) / np.hypot(pts[:, 0], pts[:, 1])[:, None]
+    assert np.abs(np.einsum("ij,ij->i", tangential, v[:, :2])).max() < 1e-12  # α̇ = 0, Eq. (16)
+
+
+def test_dorsal_flow_on_the_static_plane_is_eq_11(ff: FingerFlow, rng: np.random.Generator) -> None:
+    q = ff.params.hand_cage
+    hull = ff.hull(q)
+    pts = np.stack([rng.uniform(-0.4, 0.4, 3000), np.zeros(3000), rng.uniform(-0.45, -1e-4, 3000)], axis=1)
+    pts = pts[~hull.contains(pts)]
+    field = semi_tangent_flow(hull, pts, ff.params.flow)
+    err = pts - ff.attractor
+    lin = -np.array([5.0, 5.0, 3.0]) * err
+    c, s = np.cos(field.angle), np.sin(field.angle)
+    expected = np.stack([c * lin[:, 0] - s * lin[:, 2], np.zeros(len(pts)), s * lin[:, 0] + c * lin[:, 2]], axis=1)
+    assert np.allclose(field.velocity, expected, atol=1e-14)
+    # far below the palm the rotation fades (η → 0) and the flow is the linear one
+    far = np.array([[0.0, 0.0, -3.0]])
+    assert np.allclose(ff.object_flow_batch(far, q), -np.array([5.0, 5.0, 3.0]) * (far - ff.attractor), rtol=1e-6)
+
+
+def test_batch_equals_the_scalar_path(ff: FingerFlow, rng: np.random.Generator) -> None:
+    for q in _configs(ff, rng, 2):
+        pts = ff.attractor + rng.uniform(-0.6, 0.6, (300, 3))
+        batch = ff.object_flow_batch(pts, q)
+        single = np.array([ff.object_flow(p, q) for p in pts])
+        assert np.allclose(batch, single, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("form", ["renormalised", "paper"])
+def test_eta_forms(ff: FingerFlow, form: str) -> None:
+    from fingerflow.transition import transition
+
+    eta = transition(np.array([1.0, 150.0, 1e4]), 0.01, 150.0, form)
+    assert eta[2] < 1e-6 and np.isclose(eta[1], 0.5 / (1.0 if form == "paper" else eta_at_one()))
+    assert np.isclose(eta[0], 1.0) == (form == "renormalised")
+    with pytest.raises(ValueError, match="form must be one of"):
+        transition(np.array([1.0]), 0.01, 150.0, "smooth")
+
+
+def eta_at_one() -> float:
+    return float(0.5 * (1.0 - np.tanh(0.01 * (1.0 - 150.0))))

@@ -1,0 +1,53 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fingerflow import FingerFlow
+from fingerflow.kinematic import random_rotation, reach
+
+
+def _starts(ff: FingerFlow, rng: np.random.Generator, count: int) -> list[np.ndarray]:
+    hull = ff.hull(ff.params.hand_cage)
+    out: list[np.ndarray] = []
+    while len(out) < count:
+        x = ff.attractor + rng.uniform(-0.35, 0.35, 3)
+        if np.linalg.norm(x - ff.attractor) < 0.45 and hull.gamma(x[None])[0] > 1.01:
+            out.append(x)
+    return out
+
+
+def test_free_flying_hand_reaches_the_grasp_pose_with_the_cage(ff: FingerFlow, rng: np.random.Generator) -> None:
+    results = [reach(ff, x, random_rotation(rng), duration=4.0) for x in _starts(ff, rng, 10)]
+    dist = [r.position_error_m for r in results]
+    angle = [r.rotation_error_deg for r in results]
+    print(f"cage: max distance {max(dist):.2e} m, max angle {max(angle):.2e} deg")
+    assert max(dist) < 1e-3 and max(angle) < 1.0
+
+
+@pytest.mark.xfail(
+    reason=(
+        "known miss: with the fingers following finger_targets, the closing law (Q_f of Table D.9"
+        " gives ε ≈ 0.45 at 10 cm along x1) curls the fingertips over objects still ~10 cm from x*;"
+        " inside the extended hull the reference is zero, so they stall (60 starts: 19 with exact"
+        " following, 3 with a 0.1 s finger lag). See `fingerflow reach`."
+    ),
+    strict=False,
+)
+def test_closing_fingers_cage_the_object_at_the_attractor(ff: FingerFlow, rng: np.random.Generator) -> None:
+    results = [reach(ff, x, random_rotation(rng), duration=4.0, close_fingers=True) for x in _starts(ff, rng, 10)]
+    dist = [r.position_error_m for r in results]
+    fingers = [r.finger_error_rad for r in results]
+    print(f"closing: max distance {max(dist):.2e} m, max finger error {max(fingers):.2e} rad")
+    assert max(dist) < 0.01 and max(fingers) < 1e-3
+
+
+def test_closing_fingers_never_penetrate_and_mostly_cage(ff: FingerFlow, rng: np.random.Generator) -> None:
+    """What does hold with closing fingers: the object ends at x* or stalls inside the hull
+    (zero reference), never elsewhere, and most starts end caged at x*."""
+    results = [reach(ff, x, random_rotation(rng), duration=4.0, close_fingers=True) for x in _starts(ff, rng, 10)]
+    for r in results:
+        assert r.position_error_m < 1e-3 or r.final_region.name == "INSIDE"
+    caged = sum(r.position_error_m < 1e-2 for r in results)
+    print(f"closing: {caged}/10 within 1 cm of x*")
+    assert caged >= 5

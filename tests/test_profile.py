@@ -1,0 +1,104 @@
+from __future__ import annotations
+
+import numpy as np
+
+from fingerflow import FingerFlow
+from fingerflow.profile import build_profile, cone_direction, interpolate, knot_joints, nearest
+
+
+def test_interpolation_hits_the_knot_values_exactly(ff: FingerFlow, rng: np.random.Generator) -> None:
+    p = ff.params.hull
+    q = ff.params.hand_cage + rng.random(20) * (ff.params.power_grasp - ff.params.hand_cage)
+    values = knot_joints(p, q)
+    got = interpolate(p.knot_alphas, p.knot_alphas, values)
+    assert np.array_equal(got, values)
+    assert np.array_equal(interpolate(p.knot_alphas, p.knot_alphas, p.knot_lengths), p.knot_lengths)
+    # Table A.6: the middle finger's flexion joints at 0°, q_min at aux1/bottom/aux2
+    assert np.array_equal(values[0], np.clip(q[[9, 10, 11]], p.joint_min, p.joint_max))
+    assert np.all(values[[3, 4, 6]] == p.joint_min)
+
+
+def test_interpolation_is_c1_with_flat_knots_and_wraps(ff: FingerFlow) -> None:
+    p = ff.params.hull
+    values = p.knot_lengths
+    h = 1e-7
+    for a in p.knot_alphas:
+        left = interpolate(np.array([a - h]), p.knot_alphas, values)[0]
+        right = interpolate(np.array([a + h]), p.knot_alphas, values)[0]
+        centre = interpolate(np.array([a]), p.knot_alphas, values)[0]
+        assert np.allclose(left, centre, atol=1e-12) and np.allclose(right, centre, atol=1e-12)
+    # 360° is 0°: the index->middle interval wraps
+    assert np.allclose(interpolate(np.array([2 * np.pi - 1e-12]), p.knot_alphas, values), values[0])
+    mid = interpolate(np.array([np.deg2rad(350.0)]), p.knot_alphas, values)[0]
+    assert np.allclose(mid, 0.5 * (values[7] + values[0]))  # t = 1/2 -> h = 1/2
+
+
+def test_forward_kinematics_is_eq_a10(ff: FingerFlow) -> None:
+    p = ff.params.hull
+    q = np.array([[0.3, 0.2, 0.4]])
+    lengths = np.array([[0.04, 0.03, 0.02]])
+    m = 2.25
+    prof = build_profile(p, m, q, lengths)
+    p0 = np.array([p.palm_radius, p.palm_height])
+    th = np.cumsum(q[0])
+    p1 = p0 + 0.04 * np.array([np.cos(th[0]), np.sin(th[0])])
+    p2 = p1 + 0.03 * np.array([np.cos(th[1]), np.sin(th[1])])
+    p3 = p2 + 0.5 * (m + 1) * 0.02 * np.array([np.cos(th[2]), np.sin(th[2])])
+    assert np.allclose([prof.px[0, 1], prof.py[0, 1]], p1)
+    assert np.allclose([prof.px[0, 2], prof.py[0, 2]], p2)
+    assert np.allclose([prof.tip_x[0], prof.tip_y[0]], 0.5 * (p2 + p3))  # Eq. (A.11)
+    assert np.isclose(prof.tip_a[0], 0.5 * m * 0.02)  # Eq. (A.15)
+    assert np.isclose(prof.half_width, 0.5 * m * p.thickness)
+
+
+def test_gamma_is_one_on_the_outline_and_the_normal_is_its_gradient(ff: FingerFlow, rng: np.random.Generator) -> None:
+    hull = ff.hull(ff.params.hand_cage)
+    finger_knots = np.deg2rad([0.0, 20.0, 40.0, 240.0, 340.0])
+    for alpha in np.concatenate([rng.uniform(0, 2 * np.pi, 10), finger_knots]):
+        outline = hull.outline(alpha)
+        prof = hull.profile(np.full(len(outline), alpha))
+        near = nearest(prof, outline[:, 0], outline[:, 1])
+        # every outline point but the palmar side's concave corners (offset-line
+        # intersections, the last four) is on some primitive's boundary: on the hull or inside
+        assert np.all(near.gamma[:-4] <= 1.0 + 1e-9)
+        if alpha in finger_knots:  # long fingertips: the outline is the boundary
+            assert np.allclose(near.gamma, 1.0, atol=1e-9)
+    # the normal is ∇Γ/|∇Γ| (finite differences) away from the seams
+    alpha = rng.uniform(0, 2 * np.pi, 500)
+    prof = hull.profile(alpha)
+    z1 = rng.uniform(0.0, 0.3, 500)
+    z2 = rng.uniform(-0.2, 0.3, 500)
+    base = nearest(prof, z1, z2)
+    h = 1e-7
+    gx = (nearest(prof, z1 + h, z2).gamma - nearest(prof, z1 - h, z2).gamma) / (2 * h)
+    gy = (nearest(prof, z1, z2 + h).gamma - nearest(prof, z1, z2 - h).gamma) / (2 * h)
+    same = (nearest(prof, z1 + h, z2).feature == base.feature) & (nearest(prof, z1 - h, z2).feature == base.feature)
+    same &= (nearest(prof, z1, z2 + h).feature == base.feature) & (nearest(prof, z1, z2 - h).feature == base.feature)
+    norm = np.hypot(gx, gy)
+    ok = same & (norm > 1e-3)
+    assert ok.sum() > 400
+    assert np.allclose(base.nx[ok], gx[ok] / norm[ok], atol=1e-5)
+    assert np.allclose(base.ny[ok], gy[ok] / norm[ok], atol=1e-5)
+
+
+def test_s1_touches_the_hull_and_leaves_the_cone_free(ff: FingerFlow, rng: np.random.Generator) -> None:
+    hull = ff.hull(ff.params.hand_cage + 0.4 * rng.random(20) * (ff.params.power_grasp - ff.params.hand_cage))
+    z_star = ff.params.flow.attractor_height
+    alpha = rng.uniform(0, 2 * np.pi, 300)
+    prof = hull.profile(alpha)
+    d1x, d1y = cone_direction(prof, z_star)
+    s = np.linspace(0.0, 0.4, 4001)[None, :]
+    # along s_1 the smallest Γ is 1: it touches (or, bounded to β ≥ 0, stays clear)
+    z1 = s * d1x[:, None]
+    z2 = z_star + s * d1y[:, None]
+    g = np.stack([nearest(prof, z1[:, k], z2[:, k]).gamma for k in range(s.shape[1])], axis=1)
+    assert np.all(g.min(axis=1) >= 1.0 - 1e-6)
+    touching = d1x < 1.0  # not bounded at β = π/2
+    assert np.all(np.abs(g.min(axis=1)[touching] - 1.0) < 1e-3)
+    # the cone above s_1 holds no hull point
+    rot = rng.uniform(0, 1, (300, 200))
+    ang = np.arcsin(d1y)[:, None] + rot * (0.5 * np.pi - np.arcsin(d1y)[:, None])
+    r = rng.uniform(0, 0.4, (300, 200))
+    cz1, cz2 = r * np.cos(ang), z_star + r * np.sin(ang)
+    gam = np.stack([nearest(prof, cz1[:, k], cz2[:, k]).gamma for k in range(200)], axis=1)
+    assert np.all(gam >= 1.0 - 1e-9)

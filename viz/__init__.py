@@ -1,0 +1,4 @@
+"""Visualisation in meshcat and plots (installed as ``fingerflow.viz``).
+
+Planned (issue "Visualisation"). Nothing here yet.
+"""
