@@ -17,6 +17,7 @@ Algorithm 1 of the paper, with the finger law of Sec. 5:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,11 +25,14 @@ import numpy as np
 
 from fingerflow._checks import FloatArray, as_array
 from fingerflow._yaml import ConfigError
-from fingerflow.fingers import closing_ratio, finger_targets
+from fingerflow.fingers import finger_targets
 from fingerflow.flow import Region, semi_tangent_flow
 from fingerflow.hull import HandHull
 from fingerflow.orientation import co_stiffness, nearest_rotation, orientation_regulator
 from fingerflow.params import FingerFlowParams
+from fingerflow.point import PointHull, point_flow
+
+_EYE = np.eye(3)
 
 
 def _frozen(array: FloatArray) -> FloatArray:
@@ -66,6 +70,7 @@ class FingerFlow:
     def __init__(self, params: FingerFlowParams) -> None:
         self.params = params
         self._g = co_stiffness(params.stiffness)
+        self._finger_gain = tuple(float(g) for g in params.finger_gain)
         hull = self.hull(params.hand_cage)
         palm_gap = params.flow.attractor_height - (hull.params.palm_height + hull.half_width)
         if palm_gap <= 0.0:
@@ -95,8 +100,9 @@ class FingerFlow:
     def object_flow(self, x: FloatArray, q_fingers: FloatArray) -> FloatArray:
         """``f_t(x)`` (3,) [m/s] of Eq. (18) for one object position ``x`` (3,) [m] in ``{H}``."""
         point = as_array("x", x, (3,))
-        result: FloatArray = self.object_flow_batch(point[None, :], q_fingers)[0]
-        return result
+        q = as_array("q_fingers", q_fingers, (self.params.hull.n_finger_joints,))
+        hull = PointHull(self.params.hull, q.tolist(), self.params.object_radius)
+        return np.array(point_flow(hull, point[0], point[1], point[2], self.params.flow)[0])
 
     def object_flow_batch(self, points: FloatArray, q_fingers: FloatArray) -> FloatArray:
         """``f_t`` (N, 3) [m/s] at the rows of ``points`` (N, 3) [m], one hull for all."""
@@ -124,33 +130,37 @@ class FingerFlow:
         x = as_array("object_position", object_position, (3,))
         rotation = as_array("object_rotation", object_rotation, (3, 3))
         q = as_array("q_fingers", q_fingers, (p.hull.n_finger_joints,))
-        if np.abs(rotation.T @ rotation - np.eye(3)).max() > 1e-9:
+        if np.abs(rotation.T @ rotation - _EYE).max() > 1e-9:
             rotation = nearest_rotation(rotation)
-        field = semi_tangent_flow(self.hull(q), x[None, :], p.flow)
-        velocity = field.velocity[0]
-        omega = orientation_regulator(rotation, p.desired_rotation, self._g)
-        linear = -velocity - np.cross(omega, x) if p.compensate_rotation else -velocity
-        twist = np.concatenate([linear, omega])
+        x1, x2, x3 = x.tolist()
+        flow, region, gamma, eta, angle = point_flow(PointHull(p.hull, q.tolist(), p.object_radius), x1, x2, x3, p.flow)
+        w1, w2, w3 = orientation_regulator(rotation, p.desired_rotation, self._g).tolist()
+        v1, v2, v3 = -flow[0], -flow[1], -flow[2]
+        if p.compensate_rotation:  # v - ω × x
+            v1 -= w2 * x3 - w3 * x2
+            v2 -= w3 * x1 - w1 * x3
+            v3 -= w1 * x2 - w2 * x1
+        twist = np.array([v1, v2, v3, w1, w2, w3])
         if object_twist is not None:
             twist += as_array("object_twist", object_twist, (6,))
         # one factor for the whole twist keeps the object's relative motion along f_t
-        scale = min(
-            1.0,
-            p.max_linear_speed / max(float(np.linalg.norm(twist[:3])), 1e-300),
-            p.max_angular_speed / max(float(np.linalg.norm(twist[3:])), 1e-300),
-        )
+        linear_norm = math.sqrt(twist[0] ** 2 + twist[1] ** 2 + twist[2] ** 2)
+        angular_norm = math.sqrt(twist[3] ** 2 + twist[4] ** 2 + twist[5] ** 2)
+        scale = min(1.0, p.max_linear_speed / max(linear_norm, 1e-300), p.max_angular_speed / max(angular_norm, 1e-300))
         saturated = scale < 1.0
         if saturated:
             twist *= scale
-        epsilon = float(closing_ratio(x - self.attractor, p.finger_gain))
+        e1, e2, e3 = x1, x2, x3 - p.flow.attractor_height
+        g1, g2, g3 = self._finger_gain
+        epsilon = math.exp(-(g1 * e1 * e1 + g2 * e2 * e2 + g3 * e3 * e3))  # Eq. (33)
         return StepResult(
             hand_twist=_frozen(twist),
             finger_targets=_frozen(finger_targets(epsilon, p.hand_cage, p.power_grasp)),
-            object_velocity=_frozen(velocity.copy()),
-            region=Region(int(field.region[0])),
-            gamma=float(field.gamma[0]),
-            eta=float(field.eta[0]),
-            angle=float(field.angle[0]),
+            object_velocity=_frozen(np.array(flow)),
+            region=region,
+            gamma=gamma,
+            eta=eta,
+            angle=angle,
             closing=epsilon,
             saturated=saturated,
         )

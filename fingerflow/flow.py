@@ -30,20 +30,27 @@ near it: ``v ← v - min(1, 1/Γ)² n_{D,2} v_2 n_D``. On the boundary the rotat
 is orthogonal to ``n_D`` by construction, so the flow is exactly tangent there; on the static
 plane (``x2 = 0``, so ``n_{D,2} = 0``) this is the paper's Eq. (11) unchanged.
 
+Skin (ours): within ``1 ≤ Γ ≤ 1 + b`` an inward normal part of the flow is removed,
+weighted from 1 at the boundary to 0 at ``1 + b``. On the boundary the flow is already
+tangent, so this changes nothing there; it keeps a discrete-time loop (or an integrator)
+from cutting into the hull where the flow turns fast, near the tangent point ``p_t``.
+
 Inside the extended hull (``Γ < 1``) the reference is zero: the object is taken as caged
 (the behaviour the paper reports in Sec. 6.4.3 for objects in a hollow of the hull).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from enum import IntEnum
+from typing import TypeVar
 
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow.hull import HandHull
-from fingerflow.profile import cone_direction
+from fingerflow.hull import HandHull, MeridianPoints
+from fingerflow.profile import Nearest, Profile, cone_direction
 from fingerflow.transition import transition
 
 
@@ -66,6 +73,8 @@ class FlowParams:
         sigma1, gamma0: ``σ_1``, ``Γ_0`` of Eq. (B.14).
         eta_form: ``"renormalised"`` (η = 1 on the boundary) or ``"paper"``.
         s1_blend: ``κ`` of the blend ``β`` at ``s_1``; 0 switches it off (paper's flow).
+        barrier: width in ``Γ`` of the skin outside the hull where an inward part of the flow
+            is removed (ours; ``0.05`` is about 0.6 mm for the default hull).
     """
 
     a1: float = 5.0
@@ -75,6 +84,7 @@ class FlowParams:
     gamma0: float = 150.0
     eta_form: str = "renormalised"
     s1_blend: float = 1.0
+    barrier: float = 0.05
 
 
 @dataclass(frozen=True)
@@ -89,18 +99,59 @@ class FlowField:
     angle: FloatArray
 
 
+def _barrier_weight(gamma: FloatArray, width: float) -> FloatArray:
+    """1 on and inside the boundary, falling linearly to 0 at ``Γ = 1 + width``."""
+    if width <= 0.0:
+        return np.where(gamma <= 1.0, 1.0, 0.0)
+    result: FloatArray = np.clip(1.0 - (gamma - 1.0) / width, 0.0, 1.0)
+    return result
+
+
 def semi_tangent_flow(hull: HandHull, points: FloatArray, p: FlowParams) -> FlowField:
     """``f_t(x)`` of Eq. (18) at the rows of ``points`` (N, 3) [m], for a posed ``hull``."""
     mer, prof, near = hull.nearest(points)
-    z1, z2 = mer.rho, mer.x3
-    ca, sa = np.cos(mer.alpha), np.sin(mer.alpha)
-    x1, x2 = points[:, 0], points[:, 1]
-    dz = z2 - p.attractor_height
     eta = transition(near.gamma, p.sigma1, p.gamma0, p.eta_form)
-    inside = near.gamma < 1.0
-    dorsal = z2 < 0.0
+    n = len(points)
+    velocity = np.zeros((n, 3))
+    angle = np.zeros(n)
+    region = np.empty(n, dtype=np.int64)
+    dorsal = mer.x3 < 0.0
+    for rows, law in ((np.flatnonzero(~dorsal), _palmar), (np.flatnonzero(dorsal), _dorsal)):
+        if rows.size:
+            v, a, r = law(hull, points[rows], _take(mer, rows), _take(prof, rows), _take(near, rows), eta[rows], p)
+            velocity[rows], angle[rows], region[rows] = v, a, r
+    return FlowField(velocity=velocity, region=region, gamma=near.gamma, eta=eta, angle=angle)
 
-    # palmar side, on the dynamic plane
+
+_T = TypeVar("_T")
+
+
+def _take(value: _T, rows: np.ndarray) -> _T:
+    """The rows of a dataclass of per-point arrays (scalars are shared)."""
+    fields = {
+        f.name: (
+            getattr(value, f.name)[rows] if isinstance(getattr(value, f.name), np.ndarray) else getattr(value, f.name)
+        )
+        for f in dataclasses.fields(value)  # type: ignore[arg-type]
+    }
+    return type(value)(**fields)
+
+
+Law = tuple[FloatArray, FloatArray, np.ndarray]
+
+
+def _palmar(
+    hull: HandHull,
+    points: FloatArray,
+    mer: MeridianPoints,
+    prof: Profile,
+    near: Nearest,
+    eta: FloatArray,
+    p: FlowParams,
+) -> Law:
+    """Eq. (5)-(8), (16)-(17) on the dynamic plane, with the blend β at ``s_1`` and the skin."""
+    z1 = mer.rho
+    dz = mer.x3 - p.attractor_height
     fx, fy = -p.a1 * z1, -p.a3 * dz
     ex, ey = -near.ny, near.nx
     gamma_0 = np.arctan2(fx * ey - fy * ex, fx * ex + fy * ey)
@@ -112,13 +163,30 @@ def semi_tangent_flow(hull: HandHull, points: FloatArray, p: FlowParams) -> Flow
     d_h = prof.half_width * np.maximum(np.sqrt(np.maximum(near.gamma, 0.0)) - 1.0, 0.0)
     denominator = d_s + p.s1_blend * d_h
     beta = np.where(denominator > 0.0, d_s / np.where(denominator > 0.0, denominator, 1.0), 1.0)
-    angle_p = np.where(in_cone, 0.0, eta * beta * gamma_0)
-    c, s = np.cos(angle_p), np.sin(angle_p)
+    angle = np.where(in_cone, 0.0, eta * beta * gamma_0)
+    c, s = np.cos(angle), np.sin(angle)
     vz1 = c * fx - s * fy
     vz2 = s * fx + c * fy
-    palmar = np.stack([vz1 * ca, vz1 * sa, vz2], axis=1)
+    inward = np.minimum(vz1 * near.nx + vz2 * near.ny, 0.0) * _barrier_weight(near.gamma, p.barrier) * ~in_cone
+    vz1 = vz1 - inward * near.nx
+    vz2 = vz2 - inward * near.ny
+    inside = (near.gamma < 1.0) & ~in_cone  # the cone is hull-free by construction
+    keep = ~inside
+    velocity = np.stack([vz1 * np.cos(mer.alpha) * keep, vz1 * np.sin(mer.alpha) * keep, vz2 * keep], axis=1)
+    region = np.where(in_cone, Region.CONE, np.where(inside, Region.INSIDE, Region.PALMAR))
+    return velocity, angle, region
 
-    # dorsal side, on the static plane x1 x3, with the hull's 3-D normal
+
+def _dorsal(
+    hull: HandHull,
+    points: FloatArray,
+    mer: MeridianPoints,
+    prof: Profile,
+    near: Nearest,
+    eta: FloatArray,
+    p: FlowParams,
+) -> Law:
+    """Eq. (9)-(13) on the static plane ``x1 x3``, with the hull's 3-D normal off the plane."""
     n3 = hull.surface_normal(mer, near)
     n3x, n3y, n3z = n3[:, 0], n3[:, 1], n3[:, 2]
     ns = np.hypot(n3x, n3z)
@@ -126,21 +194,17 @@ def semi_tangent_flow(hull: HandHull, points: FloatArray, p: FlowParams) -> Flow
     nsafe = np.where(flat, 1.0, ns)
     esx = np.where(flat, 1.0, -n3z / nsafe)
     esz = np.where(flat, 0.0, n3x / nsafe)
-    gx, gz = -p.a1 * x1, -p.a3 * dz
-    angle_d = eta * np.arctan2(gx * esz - gz * esx, gx * esx + gz * esz)
-    c, s = np.cos(angle_d), np.sin(angle_d)
+    gx, gz = -p.a1 * points[:, 0], -p.a3 * (mer.x3 - p.attractor_height)
+    angle = eta * np.arctan2(gx * esz - gz * esx, gx * esx + gz * esz)
+    c, s = np.cos(angle), np.sin(angle)
     v1 = c * gx - s * gz
     v3 = s * gx + c * gz
-    v2 = -p.a1 * x2
+    v2 = -p.a1 * points[:, 1]
     weight = np.minimum(1.0, 1.0 / np.maximum(near.gamma, 1e-12)) ** 2
     normal = n3y * v2 * weight
-    dorsal_v = np.stack([v1 - normal * n3x, v2 - normal * n3y, v3 - normal * n3z], axis=1)
-
-    velocity = np.where(dorsal[:, None], dorsal_v, palmar)
-    velocity = np.where(inside[:, None], 0.0, velocity)
-    region = np.where(dorsal, Region.DORSAL, np.where(in_cone, Region.CONE, Region.PALMAR))
-    region = np.where(inside & ~(in_cone & ~dorsal), Region.INSIDE, region)
-    angle = np.where(dorsal, angle_d, angle_p)
-    # the cone is hull-free by construction; keep its linear flow even where Γ < 1 numerically
-    velocity = np.where((in_cone & ~dorsal)[:, None], palmar, velocity)
-    return FlowField(velocity=velocity, region=region, gamma=near.gamma, eta=eta, angle=angle)
+    v1, v2, v3 = v1 - normal * n3x, v2 - normal * n3y, v3 - normal * n3z
+    inward = np.minimum(v1 * n3x + v2 * n3y + v3 * n3z, 0.0) * _barrier_weight(near.gamma, p.barrier)
+    keep = near.gamma >= 1.0
+    velocity = np.stack([(v1 - inward * n3x) * keep, (v2 - inward * n3y) * keep, (v3 - inward * n3z) * keep], axis=1)
+    region = np.where(keep, Region.DORSAL, Region.INSIDE)
+    return velocity, angle, region

@@ -81,7 +81,7 @@ def test_dorsal_flow_on_the_static_plane_is_eq_11(ff: FingerFlow, rng: np.random
     q = ff.params.hand_cage
     hull = ff.hull(q)
     pts = np.stack([rng.uniform(-0.4, 0.4, 3000), np.zeros(3000), rng.uniform(-0.45, -1e-4, 3000)], axis=1)
-    pts = pts[~hull.contains(pts)]
+    pts = pts[hull.gamma(pts) > 1.0 + ff.params.flow.barrier]  # outside the skin
     field = semi_tangent_flow(hull, pts, ff.params.flow)
     err = pts - ff.attractor
     lin = -np.array([5.0, 5.0, 3.0]) * err
@@ -98,7 +98,7 @@ def test_batch_equals_the_scalar_path(ff: FingerFlow, rng: np.random.Generator) 
         pts = ff.attractor + rng.uniform(-0.6, 0.6, (300, 3))
         batch = ff.object_flow_batch(pts, q)
         single = np.array([ff.object_flow(p, q) for p in pts])
-        assert np.allclose(batch, single, rtol=1e-12, atol=1e-15)
+        assert np.allclose(batch, single, rtol=1e-8, atol=1e-12)  # the α-slope is a central difference
 
 
 @pytest.mark.parametrize("form", ["renormalised", "paper"])

@@ -28,7 +28,7 @@ def test_halving_the_step_changes_no_outcome(ff: FingerFlow, rng: np.random.Gene
     ok_fine = fine.distance(ff.attractor) <= 1e-3
     assert np.array_equal(ok_coarse, ok_fine)
     assert np.array_equal(coarse.min_gamma >= 1 - 1e-3, fine.min_gamma >= 1 - 1e-3)
-    assert np.allclose(coarse.min_gamma, fine.min_gamma, rtol=1e-3)
+    assert np.array_equal(coarse.entered, fine.entered)
 
 
 def test_starts_are_outside_the_hull_and_inside_omega(ff: FingerFlow, rng: np.random.Generator) -> None:

@@ -1,0 +1,247 @@
+"""The semi-tangent flow at one point in plain Python floats: the fast path of ``FingerFlow.step``.
+
+numpy's per-call overhead dominates when a control tick evaluates a single point, so the
+same equations as :mod:`fingerflow.profile`, :mod:`fingerflow.hull` and :mod:`fingerflow.flow`
+are written here once more for scalars, line for line; ``tests/test_point.py`` checks that both
+give the same flow, region and diagnostics on random points, seams included. The vectorised
+modules are the reference: change both together.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from collections.abc import Sequence
+
+from fingerflow.flow import FlowParams, Region
+from fingerflow.hull_params import HullParams
+from fingerflow.profile import _OVERLAP, inflation_factor
+
+TWO_PI = 2.0 * math.pi
+Profile = tuple[float, ...]
+
+
+class PointHull:
+    """A hull posed at ``q_fingers`` for an object of radius ``object_radius`` [m], for
+    single-point queries (the same hull as :class:`fingerflow.hull.HandHull`)."""
+
+    def __init__(self, params: HullParams, q_fingers: Sequence[float], object_radius: float) -> None:
+        lo, hi = params.joint_min, params.joint_max
+        self._q = []
+        for k in params.knots:
+            if k.joints is None:
+                self._q.append((lo, lo, lo))
+            else:
+                i, j, n = k.joints
+                a, b, c = q_fingers[i], q_fingers[j], q_fingers[n]
+                self._q.append(
+                    (
+                        lo if a < lo else hi if a > hi else a,
+                        lo if b < lo else hi if b > hi else b,
+                        lo if c < lo else hi if c > hi else c,
+                    )
+                )
+        self._l = [k.lengths for k in params.knots]
+        self._ext = [*(k.alpha for k in params.knots), params.knots[0].alpha + TWO_PI]
+        self._m = inflation_factor(params, object_radius)
+        self.w = 0.5 * self._m * params.thickness
+        self._r = params.palm_radius
+        self._h = params.palm_height
+
+    def profile(self, alpha: float) -> Profile:
+        """Joints ``p_0..p_2``, link directions, slab lengths and the tip ellipse at ``alpha``."""
+        ext = self._ext
+        a = alpha % TWO_PI
+        if a < ext[0]:
+            a += TWO_PI
+        k = min(max(bisect_right(ext, a) - 1, 0), len(self._q) - 1)
+        t = (a - ext[k]) / (ext[k + 1] - ext[k])
+        h = t * t * (3.0 - 2.0 * t)
+        n = (k + 1) % len(self._q)
+        qk, qn, lk, ln = self._q[k], self._q[n], self._l[k], self._l[n]
+        q1 = qk[0] + (qn[0] - qk[0]) * h
+        q2 = qk[1] + (qn[1] - qk[1]) * h
+        q3 = qk[2] + (qn[2] - qk[2]) * h
+        l1 = lk[0] + (ln[0] - lk[0]) * h
+        l2 = lk[1] + (ln[1] - lk[1]) * h
+        l3 = lk[2] + (ln[2] - lk[2]) * h
+        t1 = q1
+        t2 = t1 + q2
+        t3 = t2 + q3
+        u1x, u1y, u2x, u2y, u3x, u3y = (
+            math.cos(t1),
+            math.sin(t1),
+            math.cos(t2),
+            math.sin(t2),
+            math.cos(t3),
+            math.sin(t3),
+        )
+        a3 = l3 * (0.5 * (self._m + 1.0))
+        p0x, p0y = self._r, self._h
+        p1x, p1y = p0x + l1 * u1x, p0y + l1 * u1y
+        p2x, p2y = p1x + l2 * u2x, p1y + l2 * u2y
+        s3 = 0.5 * a3
+        return (
+            p0x, p0y, p1x, p1y, p2x, p2y,
+            u1x, u1y, u2x, u2y, u3x, u3y,
+            l1, l2, s3,
+            p2x + s3 * u3x, p2y + s3 * u3y, 0.5 * self._m * l3,
+        )  # fmt: skip
+
+    def nearest(self, prof: Profile, zx: float, zy: float) -> tuple[float, float, float, float]:
+        """``(Γ, n_x, n_y, |∇Γ|)`` of the nearest primitive, as :func:`fingerflow.profile.nearest`."""
+        w = self.w
+        inv_w2 = 1.0 / (w * w)
+        d = self._h - zy
+        best = d * d * inv_w2 if zx <= self._r * (1.0 + _OVERLAP) else math.inf
+        side = 1.0 if d >= 0.0 else -1.0
+        nx, ny, slope = 0.0, -side, 2.0 * abs(d) * inv_w2
+        for j in range(3):
+            px, py = prof[2 * j], prof[2 * j + 1]
+            lx, ly = prof[6 + 2 * j], prof[7 + 2 * j]
+            rx, ry = zx - px, zy - py
+            r2 = rx * rx + ry * ry
+            g = r2 * inv_w2
+            if g < best:
+                r = math.sqrt(r2)
+                best, slope = g, 2.0 * r * inv_w2
+                nx, ny = (rx / r, ry / r) if r > 0.0 else (0.0, -1.0)
+            t = (rx * lx + ry * ly) / prof[12 + j]
+            d = rx * ly - ry * lx
+            if -_OVERLAP <= t <= 1.0 + _OVERLAP:
+                g = d * d * inv_w2
+                if g < best:
+                    side = 1.0 if d >= 0.0 else -1.0
+                    best, nx, ny, slope = g, side * ly, -side * lx, 2.0 * abs(d) * inv_w2
+        lx, ly = prof[10], prof[11]
+        tip_a = prof[17]
+        rx, ry = zx - prof[15], zy - prof[16]
+        s = rx * lx + ry * ly
+        if s >= -_OVERLAP * tip_a:
+            h = rx * ly - ry * lx
+            inv_a2 = 1.0 / (tip_a * tip_a)
+            g = s * s * inv_a2 + h * h * inv_w2
+            if g < best:
+                gs, gh = s * inv_a2, h * inv_w2
+                gx, gy = gs * lx + gh * ly, gs * ly - gh * lx
+                norm = math.hypot(gx, gy)
+                best, slope = g, 2.0 * norm
+                nx, ny = (gx / norm, gy / norm) if norm > 0.0 else (lx, ly)
+        return best, nx, ny, slope
+
+    def cone(self, prof: Profile, z_star: float) -> tuple[float, float]:
+        """``d_1``, as :func:`fingerflow.profile.cone_direction`."""
+        w = self.w
+        beta = math.pi
+        for j in range(3):
+            vx, vy = prof[2 * j], prof[2 * j + 1] - z_star
+            dist = math.hypot(vx, vy)
+            centre = math.atan2(vx, vy)
+            half = math.asin(min(max(w / max(dist, 1e-300), 0.0), 1.0))
+            beta = min(beta, _first_touch(centre - half, centre + half, dist <= w))
+        lx, ly, tx, ty, ta = prof[10], prof[11], prof[15], prof[16], prof[17]
+        rx, ry = -tx, z_star - ty
+        ua = (rx * lx + ry * ly) / ta
+        ub = (rx * ly - ry * lx) / w
+        r2 = ua * ua + ub * ub
+        inside = r2 <= 1.0
+        r2s = 2.0 if inside else r2
+        root = math.sqrt(r2s - 1.0)
+        found = []
+        for sign in (1.0, -1.0):
+            qa = (ua - sign * root * ub) / r2s
+            qb = (ub + sign * root * ua) / r2s
+            px = tx + ta * qa * lx + w * qb * ly
+            py = ty + ta * qa * ly - w * qb * lx
+            found.append(math.atan2(px, py - z_star))
+        beta = min(beta, _first_touch(min(found), max(found), inside))
+        beta = min(max(beta, 0.0), 0.5 * math.pi)
+        return math.sin(beta), math.cos(beta)
+
+    def surface_normal(
+        self, alpha: float, rho: float, x3: float, nx: float, ny: float, slope: float
+    ) -> tuple[float, float, float]:
+        """``∇Γ/|∇Γ|`` in 3-D, as :meth:`fingerflow.hull.HandHull.surface_normal`."""
+        step = 1e-6
+        plus = self.nearest(self.profile(alpha + step), rho, x3)[0]
+        minus = self.nearest(self.profile(alpha - step), rho, x3)[0]
+        azimuthal = (plus - minus) / (2.0 * step) / max(rho, 1e-9)
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        radial = slope * nx
+        gx = radial * ca - azimuthal * sa
+        gy = radial * sa + azimuthal * ca
+        gz = slope * ny
+        norm = math.sqrt(gx * gx + gy * gy + gz * gz)
+        if norm <= 0.0:
+            return nx * ca, nx * sa, ny
+        return gx / norm, gy / norm, gz / norm
+
+
+def _first_touch(low: float, high: float, contains: bool) -> float:
+    if contains or (low <= 0.0 <= high):
+        return 0.0
+    return low if low > 0.0 else math.pi
+
+
+def _eta(gamma: float, p: FlowParams) -> float:
+    eta = 0.5 * (1.0 - math.tanh(p.sigma1 * (gamma - p.gamma0)))
+    if p.eta_form == "paper":
+        return eta
+    return min(1.0, eta / (0.5 * (1.0 - math.tanh(p.sigma1 * (1.0 - p.gamma0)))))
+
+
+def _barrier(gamma: float, width: float) -> float:
+    if width <= 0.0:
+        return 1.0 if gamma <= 1.0 else 0.0
+    return min(max(1.0 - (gamma - 1.0) / width, 0.0), 1.0)
+
+
+def point_flow(
+    hull: PointHull, x1: float, x2: float, x3: float, p: FlowParams
+) -> tuple[tuple[float, float, float], Region, float, float, float]:
+    """``(f_t(x), region, Γ, η, γ)`` at one point, as :func:`fingerflow.flow.semi_tangent_flow`."""
+    alpha = math.atan2(x2, x1) % TWO_PI
+    rho = math.hypot(x1, x2)
+    prof = hull.profile(alpha)
+    gamma, nx, ny, slope = hull.nearest(prof, rho, x3)
+    eta = _eta(gamma, p)
+    dz = x3 - p.attractor_height
+    if x3 >= 0.0:
+        fx, fy = -p.a1 * rho, -p.a3 * dz
+        d1x, d1y = hull.cone(prof, p.attractor_height)
+        across = d1x * dz - d1y * rho
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        if across >= 0.0:
+            return (fx * ca, fx * sa, fy), Region.CONE, gamma, eta, 0.0
+        ex, ey = -ny, nx
+        gamma_0 = math.atan2(fx * ey - fy * ex, fx * ex + fy * ey)
+        along = rho * d1x + dz * d1y
+        d_s = abs(across) if along > 0.0 else math.hypot(rho, dz)
+        d_h = hull.w * max(math.sqrt(max(gamma, 0.0)) - 1.0, 0.0)
+        denominator = d_s + p.s1_blend * d_h
+        beta = d_s / denominator if denominator > 0.0 else 1.0
+        angle = eta * beta * gamma_0
+        if gamma < 1.0:
+            return (0.0, 0.0, 0.0), Region.INSIDE, gamma, eta, angle
+        c, s = math.cos(angle), math.sin(angle)
+        vz1 = c * fx - s * fy
+        vz2 = s * fx + c * fy
+        inward = min(vz1 * nx + vz2 * ny, 0.0) * _barrier(gamma, p.barrier)
+        vz1 -= inward * nx
+        vz2 -= inward * ny
+        return (vz1 * ca, vz1 * sa, vz2), Region.PALMAR, gamma, eta, angle
+    n3x, n3y, n3z = hull.surface_normal(alpha, rho, x3, nx, ny, slope)
+    ns = math.hypot(n3x, n3z)
+    esx, esz = (1.0, 0.0) if ns < 1e-12 else (-n3z / ns, n3x / ns)
+    gx, gz = -p.a1 * x1, -p.a3 * dz
+    angle = eta * math.atan2(gx * esz - gz * esx, gx * esx + gz * esz)
+    if gamma < 1.0:
+        return (0.0, 0.0, 0.0), Region.INSIDE, gamma, eta, angle
+    c, s = math.cos(angle), math.sin(angle)
+    v1 = c * gx - s * gz
+    v3 = s * gx + c * gz
+    v2 = -p.a1 * x2
+    normal = n3y * v2 * min(1.0, 1.0 / max(gamma, 1e-12)) ** 2
+    v1, v2, v3 = v1 - normal * n3x, v2 - normal * n3y, v3 - normal * n3z
+    inward = min(v1 * n3x + v2 * n3y + v3 * n3z, 0.0) * _barrier(gamma, p.barrier)
+    return (v1 - inward * n3x, v2 - inward * n3y, v3 - inward * n3z), Region.DORSAL, gamma, eta, angle
