@@ -37,10 +37,11 @@ def cmd_bench_step(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def cmd_verify(args: argparse.Namespace) -> dict[str, Any]:
-    from fingerflow.verify import sweep
+    from fingerflow.verify import seam_jumps, sweep
 
+    ff = _controller(args)
     report = sweep(
-        _controller(args),
+        ff,
         configurations=args.configurations,
         starts=args.starts,
         seed=args.seed,
@@ -51,6 +52,8 @@ def cmd_verify(args: argparse.Namespace) -> dict[str, Any]:
     for failure in failures:
         print("failure:", json.dumps(failure))
     report["failures_listed"] = len(failures)
+    seams = seam_jumps(ff, ff.params.hand_cage, 20000, np.random.default_rng(args.seed), step=1e-10)
+    report.update({f"seam_{name}_rel": value for name, value in seams.items()})
     return report
 
 

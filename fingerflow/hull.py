@@ -16,6 +16,7 @@ import numpy as np
 from fingerflow._checks import FloatArray, as_array
 from fingerflow.hull_params import HullParams
 from fingerflow.profile import (
+    Feature,
     Nearest,
     Profile,
     build_profile,
@@ -62,7 +63,7 @@ class HandHull:
         self.m = inflation_factor(params, self.object_radius)
         self.knot_joints = knot_joints(params, q)
         self._knot_alpha = params.knot_alphas
-        self._knot_lengths = params.knot_lengths
+        self._knot_table = np.concatenate([self.knot_joints, params.knot_lengths], axis=1)
 
     @property
     def half_width(self) -> float:
@@ -71,9 +72,8 @@ class HandHull:
 
     def profile(self, alpha: FloatArray) -> Profile:
         """Planar trees at the angles ``alpha`` (N,) [rad] (Eq. (A.8)-(A.15))."""
-        joints = interpolate(alpha, self._knot_alpha, self.knot_joints)
-        lengths = interpolate(alpha, self._knot_alpha, self._knot_lengths)
-        return build_profile(self.params, self.m, joints, lengths)
+        table = interpolate(alpha, self._knot_alpha, self._knot_table)
+        return build_profile(self.params, self.m, table[:, :3], table[:, 3:])
 
     def nearest(self, points: FloatArray) -> tuple[MeridianPoints, Profile, Nearest]:
         """Cylindrical coordinates, planar trees and nearest primitives of (N, 3) points."""
@@ -102,12 +102,16 @@ class HandHull:
         ``∇Γ = ∂Γ/∂ρ ê_ρ + (1/ρ) ∂Γ/∂α ê_α + ∂Γ/∂x3 ê_3``; the profile changes with ``α``
         (Eq. (A.8)-(A.9)), so a point that moves in ``α`` sees the hull's slope in ``α``. The
         ``α``-derivative is a central difference of Γ at fixed ``(ρ, x3)`` (the
-        interpolation is C¹ in ``α``).
+        interpolation is C¹ in ``α``). The palm and its disc at ``p_0`` do not change with ``α``.
         """
         step = 1e-6
-        plus = nearest(self.profile(mer.alpha + step), mer.rho, mer.x3).gamma
-        minus = nearest(self.profile(mer.alpha - step), mer.rho, mer.x3).gamma
-        azimuthal = (plus - minus) / (2.0 * step) / np.maximum(mer.rho, 1e-9)
+        azimuthal = np.zeros_like(mer.rho)
+        rows = np.flatnonzero(near.feature > Feature.JOINT_0)
+        if rows.size:
+            alpha, rho, x3 = mer.alpha[rows], mer.rho[rows], mer.x3[rows]
+            plus = nearest(self.profile(alpha + step), rho, x3).gamma
+            minus = nearest(self.profile(alpha - step), rho, x3).gamma
+            azimuthal[rows] = (plus - minus) / (2.0 * step) / np.maximum(rho, 1e-9)
         ca, sa = np.cos(mer.alpha), np.sin(mer.alpha)
         radial = near.slope * near.nx
         gx = radial * ca - azimuthal * sa

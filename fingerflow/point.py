@@ -88,14 +88,15 @@ class PointHull:
             p2x + s3 * u3x, p2y + s3 * u3y, 0.5 * self._m * l3,
         )  # fmt: skip
 
-    def nearest(self, prof: Profile, zx: float, zy: float) -> tuple[float, float, float, float]:
-        """``(Γ, n_x, n_y, |∇Γ|)`` of the nearest primitive, as :func:`fingerflow.profile.nearest`."""
+    def nearest(self, prof: Profile, zx: float, zy: float) -> tuple[float, float, float, float, int]:
+        """``(Γ, n_x, n_y, |∇Γ|, feature)`` of the nearest primitive, as :func:`fingerflow.profile.nearest`."""
         w = self.w
         inv_w2 = 1.0 / (w * w)
         d = self._h - zy
         best = d * d * inv_w2 if zx <= self._r * (1.0 + _OVERLAP) else math.inf
         side = 1.0 if d >= 0.0 else -1.0
         nx, ny, slope = 0.0, -side, 2.0 * abs(d) * inv_w2
+        feature = 0
         for j in range(3):
             px, py = prof[2 * j], prof[2 * j + 1]
             lx, ly = prof[6 + 2 * j], prof[7 + 2 * j]
@@ -104,7 +105,7 @@ class PointHull:
             g = r2 * inv_w2
             if g < best:
                 r = math.sqrt(r2)
-                best, slope = g, 2.0 * r * inv_w2
+                best, slope, feature = g, 2.0 * r * inv_w2, 2 * j + 1
                 nx, ny = (rx / r, ry / r) if r > 0.0 else (0.0, -1.0)
             t = (rx * lx + ry * ly) / prof[12 + j]
             d = rx * ly - ry * lx
@@ -113,6 +114,7 @@ class PointHull:
                 if g < best:
                     side = 1.0 if d >= 0.0 else -1.0
                     best, nx, ny, slope = g, side * ly, -side * lx, 2.0 * abs(d) * inv_w2
+                    feature = 2 * j + 2
         lx, ly = prof[10], prof[11]
         tip_a = prof[17]
         rx, ry = zx - prof[15], zy - prof[16]
@@ -125,9 +127,9 @@ class PointHull:
                 gs, gh = s * inv_a2, h * inv_w2
                 gx, gy = gs * lx + gh * ly, gs * ly - gh * lx
                 norm = math.hypot(gx, gy)
-                best, slope = g, 2.0 * norm
+                best, slope, feature = g, 2.0 * norm, 7
                 nx, ny = (gx / norm, gy / norm) if norm > 0.0 else (lx, ly)
-        return best, nx, ny, slope
+        return best, nx, ny, slope, feature
 
     def cone(self, prof: Profile, z_star: float) -> tuple[float, float]:
         """``d_1``, as :func:`fingerflow.profile.cone_direction`."""
@@ -159,13 +161,15 @@ class PointHull:
         return math.sin(beta), math.cos(beta)
 
     def surface_normal(
-        self, alpha: float, rho: float, x3: float, nx: float, ny: float, slope: float
+        self, alpha: float, rho: float, x3: float, nx: float, ny: float, slope: float, feature: int
     ) -> tuple[float, float, float]:
         """``∇Γ/|∇Γ|`` in 3-D, as :meth:`fingerflow.hull.HandHull.surface_normal`."""
         step = 1e-6
-        plus = self.nearest(self.profile(alpha + step), rho, x3)[0]
-        minus = self.nearest(self.profile(alpha - step), rho, x3)[0]
-        azimuthal = (plus - minus) / (2.0 * step) / max(rho, 1e-9)
+        azimuthal = 0.0
+        if feature > 1:  # the palm and the disc at p_0 do not change with α
+            plus = self.nearest(self.profile(alpha + step), rho, x3)[0]
+            minus = self.nearest(self.profile(alpha - step), rho, x3)[0]
+            azimuthal = (plus - minus) / (2.0 * step) / max(rho, 1e-9)
         ca, sa = math.cos(alpha), math.sin(alpha)
         radial = slope * nx
         gx = radial * ca - azimuthal * sa
@@ -203,7 +207,7 @@ def point_flow(
     alpha = math.atan2(x2, x1) % TWO_PI
     rho = math.hypot(x1, x2)
     prof = hull.profile(alpha)
-    gamma, nx, ny, slope = hull.nearest(prof, rho, x3)
+    gamma, nx, ny, slope, feature = hull.nearest(prof, rho, x3)
     eta = _eta(gamma, p)
     dz = x3 - p.attractor_height
     if x3 >= 0.0:
@@ -230,7 +234,7 @@ def point_flow(
         vz1 -= inward * nx
         vz2 -= inward * ny
         return (vz1 * ca, vz1 * sa, vz2), Region.PALMAR, gamma, eta, angle
-    n3x, n3y, n3z = hull.surface_normal(alpha, rho, x3, nx, ny, slope)
+    n3x, n3y, n3z = hull.surface_normal(alpha, rho, x3, nx, ny, slope, feature)
     ns = math.hypot(n3x, n3z)
     esx, esz = (1.0, 0.0) if ns < 1e-12 else (-n3z / ns, n3x / ns)
     gx, gz = -p.a1 * x1, -p.a3 * dz

@@ -65,7 +65,7 @@ def interpolate(alpha: FloatArray, knot_alpha: FloatArray, knot_values: FloatArr
 
     ``v(α) = v_k + (v_{k+1} - v_k)(3t² - 2t³)``, ``t = (α - α_k)/(α_{k+1} - α_k)``; the last
     interval wraps to ``α_0 + 2π``. Args: ``alpha`` (N,) [rad], ``knot_alpha`` (K,),
-    ``knot_values`` (K, 3). Returns (N, 3).
+    ``knot_values`` (K, C). Returns (N, C).
     """
     a = np.mod(alpha, TWO_PI)
     a = np.where(a < knot_alpha[0], a + TWO_PI, a)

@@ -11,6 +11,8 @@ from tests.geometry import boundary_points
 
 
 def test_point_path_equals_the_vectorised_path(ff: FingerFlow, rng: np.random.Generator) -> None:
+    """Same region everywhere; same flow to 1e-7 relative (the two paths round differently at
+    1e-9 from s_1, where β divides small distances, and in the central difference of ∂Γ/∂α)."""
     p = ff.params
     for q in sample_configurations(ff, 3, 0.6, rng):
         hull = ff.hull(q)
@@ -33,7 +35,7 @@ def test_point_path_equals_the_vectorised_path(ff: FingerFlow, rng: np.random.Ge
         for i, x in enumerate(pts):
             v, region, gamma, eta, angle = point_flow(fast, x[0], x[1], x[2], p.flow)
             assert region == field.region[i], (i, x)
-            assert np.allclose(v, field.velocity[i], rtol=1e-8, atol=1e-12), (i, x, np.subtract(v, field.velocity[i]))
+            assert np.allclose(v, field.velocity[i], rtol=1e-7, atol=1e-10), (i, x, np.subtract(v, field.velocity[i]))
             assert np.isclose(gamma, field.gamma[i], rtol=1e-12)
             assert np.isclose(eta, field.eta[i], rtol=1e-12)
-            assert np.isclose(angle, field.angle[i], rtol=1e-8, atol=1e-12)
+            assert np.isclose(angle, field.angle[i], rtol=1e-8, atol=1e-9)  # rad; the α-slope is a difference

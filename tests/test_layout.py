@@ -1,0 +1,43 @@
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+NUMPY_INTERNALS = {"cython_runtime"}
+
+
+def _run(code: str, cwd: Path) -> str:
+    return subprocess.run(
+        [sys.executable, "-I", "-c", code], capture_output=True, text=True, check=True, cwd=cwd
+    ).stdout
+
+
+def test_the_method_imports_numpy_and_yaml_only(tmp_path: Path) -> None:
+    code = (
+        "import sys, json; before = set(sys.modules); import fingerflow, fingerflow.cli, fingerflow.verify; "
+        "print(json.dumps(sorted({m.split('.')[0] for m in set(sys.modules) - before})))"
+    )
+    new = set(json.loads(_run(code, tmp_path)))
+    allowed = set(sys.stdlib_module_names) | {"fingerflow", "numpy", "yaml", "_yaml"} | NUMPY_INTERNALS
+    third_party = {m for m in new - allowed if not m.startswith("_cython")}
+    assert not third_party, third_party
+
+
+def test_the_stack_installs_inside_the_fingerflow_namespace(tmp_path: Path) -> None:
+    """Outside the source tree (as users run it), the stack's packages import as
+    ``fingerflow.<name>`` and never under a bare name."""
+    code = (
+        "import importlib, json; out = {}\n"
+        "for n in ('robots', 'controllers', 'scenarios', 'viz'):\n"
+        "    out[n] = bool(importlib.import_module('fingerflow.' + n).__doc__)\n"
+        "    try:\n"
+        "        importlib.import_module(n); out[n + ' bare'] = True\n"
+        "    except ImportError:\n"
+        "        out[n + ' bare'] = False\n"
+        "print(json.dumps(out))"
+    )
+    result = json.loads(_run(code, tmp_path))
+    for name in ("robots", "controllers", "scenarios", "viz"):
+        assert result[name] and not result[f"{name} bare"], result
