@@ -50,7 +50,7 @@ import numpy as np
 
 from fingerflow._checks import FloatArray
 from fingerflow.hull import HandHull, MeridianPoints
-from fingerflow.profile import Nearest, Profile, cone_direction
+from fingerflow.profile import Feature, Nearest, Profile, cone_direction, virtual_ellipse_normal
 from fingerflow.transition import transition
 
 
@@ -72,7 +72,10 @@ class FlowParams:
         attractor_height: ``x3*`` [m]; the attractor is ``x* = (0, 0, x3*)``.
         sigma1, gamma0: ``σ_1``, ``Γ_0`` of Eq. (B.14).
         eta_form: ``"renormalised"`` (η = 1 on the boundary) or ``"paper"``.
-        s1_blend: ``κ`` of the blend ``β`` at ``s_1``; 0 switches it off (paper's flow).
+        s1_continuity: how the flow is made continuous across ``s_1``: ``"blend"`` (ours, the
+            rotation blended to zero at ``s_1`` by ``β``) or ``"virtual_ellipse"`` (the paper's
+            App. B.3, on the fingertip only; tangent to the fingertip only if ``a_1 = a_3``).
+        s1_blend: ``κ`` of the blend ``β`` at ``s_1``.
         barrier: width in ``Γ`` of the skin outside the hull where an inward part of the flow
             is removed (ours; ``0.05`` is about 0.6 mm for the default hull).
     """
@@ -83,6 +86,7 @@ class FlowParams:
     sigma1: float = 0.01
     gamma0: float = 150.0
     eta_form: str = "renormalised"
+    s1_continuity: str = "blend"
     s1_blend: float = 1.0
     barrier: float = 0.05
 
@@ -153,9 +157,14 @@ def _palmar(
     z1 = mer.rho
     dz = mer.x3 - p.attractor_height
     fx, fy = -p.a1 * z1, -p.a3 * dz
-    ex, ey = -near.ny, near.nx
-    gamma_0 = np.arctan2(fx * ey - fy * ex, fx * ex + fy * ey)
     d1x, d1y = cone_direction(prof, p.attractor_height)
+    nx, ny = near.nx, near.ny
+    if p.s1_continuity == "virtual_ellipse":
+        vx, vy, in_tip = virtual_ellipse_normal(prof, z1, mer.x3, p.attractor_height, d1x, d1y, p.a1, p.a3)
+        tip = (near.feature == Feature.TIP) & in_tip
+        nx, ny = np.where(tip, vx, nx), np.where(tip, vy, ny)
+    ex, ey = -ny, nx
+    gamma_0 = np.arctan2(fx * ey - fy * ex, fx * ex + fy * ey)
     along = z1 * d1x + dz * d1y
     across = d1x * dz - d1y * z1
     in_cone = across >= 0.0
@@ -163,6 +172,8 @@ def _palmar(
     d_h = prof.half_width * np.maximum(np.sqrt(np.maximum(near.gamma, 0.0)) - 1.0, 0.0)
     denominator = d_s + p.s1_blend * d_h
     beta = np.where(denominator > 0.0, d_s / np.where(denominator > 0.0, denominator, 1.0), 1.0)
+    if p.s1_continuity == "virtual_ellipse":
+        beta = np.ones_like(beta)
     angle = np.where(in_cone, 0.0, eta * beta * gamma_0)
     c, s = np.cos(angle), np.sin(angle)
     vz1 = c * fx - s * fy

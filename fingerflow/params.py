@@ -91,6 +91,7 @@ class FingerFlowParams:
             sigma1=f.number("sigma1", minimum=0.0, exclusive=True),
             gamma0=f.number("gamma0", minimum=0.0),
             eta_form=f.text("eta_form", ETA_FORMS, "renormalised"),
+            s1_continuity=f.text("s1_continuity", ("blend", "virtual_ellipse"), "blend"),
             s1_blend=f.number("s1_blend", 1.0, minimum=0.0),
             barrier=f.number("barrier", 0.05, minimum=0.0),
         )

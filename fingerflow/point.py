@@ -160,6 +160,67 @@ class PointHull:
         beta = min(max(beta, 0.0), 0.5 * math.pi)
         return math.sin(beta), math.cos(beta)
 
+    def primitive_gamma(self, prof: Profile, zx: float, zy: float, feature: int) -> float:
+        """As :func:`fingerflow.profile.primitive_gamma` (features 2..7)."""
+        inv_w2 = 1.0 / (self.w * self.w)
+        if feature == 7:
+            lx, ly = prof[10], prof[11]
+            rx, ry = zx - prof[15], zy - prof[16]
+            s, h = rx * lx + ry * ly, rx * ly - ry * lx
+            return s * s / (prof[17] * prof[17]) + h * h * inv_w2
+        j = (feature - 1) // 2
+        rx, ry = zx - prof[2 * j], zy - prof[2 * j + 1]
+        if feature % 2:
+            return (rx * rx + ry * ry) * inv_w2
+        d = rx * prof[7 + 2 * j] - ry * prof[6 + 2 * j]
+        return d * d * inv_w2
+
+    def virtual_normal(
+        self, prof: Profile, zx: float, zy: float, z_star: float, d1x: float, d1y: float, a1: float, a3: float
+    ) -> tuple[float, float, bool]:
+        """As :func:`fingerflow.profile.virtual_ellipse_normal`."""
+        w = self.w
+        lx, ly, tx, ty, a = prof[10], prof[11], prof[15], prof[16], prof[17]
+
+        def to_u(vx: float, vy: float) -> tuple[float, float]:
+            return (vx * lx + vy * ly) / a, (vx * ly - vy * lx) / w
+
+        pa, pb = to_u(zx - tx, zy - ty)
+        sa, sb = to_u(-tx, z_star - ty)
+        da, db = to_u(d1x, d1y)
+        va, vb = to_u(a1 * d1x, a3 * d1y)
+        dv = da * va + db * vb
+        dv = dv if abs(dv) > 1e-300 else 1e-300
+        tau0 = -(sa * va + sb * vb) / dv
+        tau1 = vb / dv
+        a0a, a0b = sa + tau0 * da, sb + tau0 * db
+        a1a, a1b = tau1 * da, tau1 * db - 1.0
+        qa = a1a * a1a + a1b * a1b - 1.0
+        qb = 2.0 * (a0a * a1a + a0b * a1b + pb)
+        qc = a0a * a0a + a0b * a0b - pa * pa - pb * pb
+        disc = qb * qb - 4.0 * qa * qc
+        ok = True
+        if abs(qa) < 1e-12:
+            mu = -qc / (qb if abs(qb) > 1e-300 else 1e-300)
+        elif disc >= 0.0:
+            root = math.sqrt(disc)
+            first, second = (-qb + root) / (2.0 * qa), (-qb - root) / (2.0 * qa)
+            mu = first if abs(first) <= abs(second) else second
+        else:
+            mu, ok = 0.0, False
+        na, nb = pa, pb - mu
+        gx = na / a * lx + nb / w * ly
+        gy = na / a * ly - nb / w * lx
+        norm = math.hypot(gx, gy)
+        norm = norm if norm > 0.0 else 1.0
+        dd = math.hypot(da, db)
+        reach = (sa * db - sb * da) / dd
+        touches = abs(abs(reach) - 1.0) < 1e-6
+        ta, tb = reach * db / dd, -reach * da / dd
+        clockwise_p = (0.5 * math.pi - math.atan2(pb, pa)) % TWO_PI
+        clockwise_t = (0.5 * math.pi - math.atan2(tb, ta)) % TWO_PI
+        return gx / norm, gy / norm, touches and ok and clockwise_p <= clockwise_t
+
     def surface_normal(
         self, alpha: float, rho: float, x3: float, nx: float, ny: float, slope: float, feature: int
     ) -> tuple[float, float, float]:
@@ -167,8 +228,8 @@ class PointHull:
         step = 1e-6
         azimuthal = 0.0
         if feature > 1:  # the palm and the disc at p_0 do not change with α
-            plus = self.nearest(self.profile(alpha + step), rho, x3)[0]
-            minus = self.nearest(self.profile(alpha - step), rho, x3)[0]
+            plus = self.primitive_gamma(self.profile(alpha + step), rho, x3, feature)
+            minus = self.primitive_gamma(self.profile(alpha - step), rho, x3, feature)
             azimuthal = (plus - minus) / (2.0 * step) / max(rho, 1e-9)
         ca, sa = math.cos(alpha), math.sin(alpha)
         radial = slope * nx
@@ -217,13 +278,20 @@ def point_flow(
         ca, sa = math.cos(alpha), math.sin(alpha)
         if across >= 0.0:
             return (fx * ca, fx * sa, fy), Region.CONE, gamma, eta, 0.0
-        ex, ey = -ny, nx
+        tx, ty = nx, ny
+        if p.s1_continuity == "virtual_ellipse" and feature == 7:
+            vx, vy, in_tip = hull.virtual_normal(prof, rho, x3, p.attractor_height, d1x, d1y, p.a1, p.a3)
+            if in_tip:
+                tx, ty = vx, vy
+        ex, ey = -ty, tx
         gamma_0 = math.atan2(fx * ey - fy * ex, fx * ex + fy * ey)
         along = rho * d1x + dz * d1y
         d_s = abs(across) if along > 0.0 else math.hypot(rho, dz)
         d_h = hull.w * max(math.sqrt(max(gamma, 0.0)) - 1.0, 0.0)
         denominator = d_s + p.s1_blend * d_h
         beta = d_s / denominator if denominator > 0.0 else 1.0
+        if p.s1_continuity == "virtual_ellipse":
+            beta = 1.0
         angle = eta * beta * gamma_0
         if gamma < 1.0:
             return (0.0, 0.0, 0.0), Region.INSIDE, gamma, eta, angle

@@ -114,3 +114,42 @@ def test_eta_forms(ff: FingerFlow, form: str) -> None:
 
 def eta_at_one() -> float:
     return float(0.5 * (1.0 - np.tanh(0.01 * (1.0 - 150.0))))
+
+
+def _paper_tip(ff: FingerFlow, a3: float) -> FingerFlow:
+    import dataclasses
+
+    flow = dataclasses.replace(ff.params.flow, s1_continuity="virtual_ellipse", a3=a3)
+    return FingerFlow(ff.params.with_changes(flow=flow))
+
+
+def test_virtual_ellipse_is_the_fingertip_when_a1_equals_a3(ff: FingerFlow, rng: np.random.Generator) -> None:
+    """App. B.3 case (I): with a_1 = a_3 the virtual ellipse through a point of the fingertip's
+    region R_t on the boundary is the fingertip itself."""
+    from fingerflow.profile import Feature, cone_direction, virtual_ellipse_normal
+
+    hull = ff.hull(ff.params.hand_cage)
+    pts = boundary_points(hull, 4000, rng)
+    mer, prof, near = hull.nearest(pts)
+    d1x, d1y = cone_direction(prof, ff.params.flow.attractor_height)
+    vx, vy, in_tip = virtual_ellipse_normal(prof, mer.rho, mer.x3, ff.params.flow.attractor_height, d1x, d1y, 5.0, 5.0)
+    tip = (near.feature == Feature.TIP) & in_tip & (mer.x3 >= 0)
+    assert tip.sum() > 100
+    assert np.allclose(vx[tip], near.nx[tip], atol=1e-9) and np.allclose(vy[tip], near.ny[tip], atol=1e-9)
+
+
+def test_virtual_ellipse_keeps_out_but_is_not_tangent_when_a1_exceeds_a3(
+    ff: FingerFlow, rng: np.random.Generator
+) -> None:
+    """The paper's own tip flow (a_1 = 5 > a_3 = 3): on the fingertip the flow never points
+    into the hull, but it is not tangent either (why ``blend`` is our default)."""
+    paper = _paper_tip(ff, 3.0)
+    hull = paper.hull(paper.params.hand_cage)
+    pts = boundary_points(hull, 6000, rng)
+    field = semi_tangent_flow(hull, pts, paper.params.flow)
+    palmar = field.region == Region.PALMAR
+    f = field.velocity[palmar]
+    rel = np.einsum("ij,ij->i", hull.normal(pts[palmar]), f) / np.linalg.norm(f, axis=1)
+    print(f"virtual ellipse on the boundary: n·f/|f| from {rel.min():.2e} to {rel.max():.3f}")
+    assert rel.min() > -1e-9
+    assert rel.max() > 1e-3

@@ -1,6 +1,9 @@
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
+import pytest
 
 from fingerflow import FingerFlow
 from fingerflow.flow import semi_tangent_flow
@@ -10,9 +13,11 @@ from fingerflow.verify import sample_configurations
 from tests.geometry import boundary_points
 
 
-def test_point_path_equals_the_vectorised_path(ff: FingerFlow, rng: np.random.Generator) -> None:
+@pytest.mark.parametrize("continuity", ["blend", "virtual_ellipse"])
+def test_point_path_equals_the_vectorised_path(ff: FingerFlow, rng: np.random.Generator, continuity: str) -> None:
     """Same region everywhere; same flow to 1e-7 relative (the two paths round differently at
     1e-9 from s_1, where β divides small distances, and in the central difference of ∂Γ/∂α)."""
+    ff = FingerFlow(ff.params.with_changes(flow=dataclasses.replace(ff.params.flow, s1_continuity=continuity)))
     p = ff.params
     for q in sample_configurations(ff, 3, 0.6, rng):
         hull = ff.hull(q)

@@ -6,7 +6,8 @@ gain: [5.0, 5.0, 3.0]            # A = diag(a1, a1, a3) [1/s], Eq. (10)
 sigma1: 0.01                     # σ1 of Eq. (B.14)
 gamma0: 150.0                    # Γ0 of Eq. (B.14)
 eta_form: renormalised           # renormalised (η = 1 on the boundary) | paper
-s1_blend: 1.0                    # κ: blend of the rotation to zero at s_1 (ours; 0 = off)
+s1_continuity: blend              # blend (ours) | virtual_ellipse (App. B.3, the paper's)
+s1_blend: 1.0                    # κ of the blend β at s_1 (ours)
 desired_rotation:                # ᴴR_d = R_x(π/2)
   axis: [1.0, 0.0, 0.0]
   angle_deg: 90.0
