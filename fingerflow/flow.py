@@ -41,10 +41,8 @@ Inside the extended hull (``Γ < 1``) the reference is zero: the object is taken
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from enum import IntEnum
-from typing import TypeVar
 
 import numpy as np
 
@@ -113,32 +111,21 @@ def _barrier_weight(gamma: FloatArray, width: float) -> FloatArray:
 
 def semi_tangent_flow(hull: HandHull, points: FloatArray, p: FlowParams) -> FlowField:
     """``f_t(x)`` of Eq. (18) at the rows of ``points`` (N, 3) [m], for a posed ``hull``."""
-    mer, prof, near = hull.nearest(points)
-    eta = transition(near.gamma, p.sigma1, p.gamma0, p.eta_form)
     n = len(points)
     velocity = np.zeros((n, 3))
     angle = np.zeros(n)
+    gamma = np.empty(n)
+    eta = np.empty(n)
     region = np.empty(n, dtype=np.int64)
-    dorsal = mer.x3 < 0.0
+    dorsal = points[:, 2] < 0.0
     for rows, law in ((np.flatnonzero(~dorsal), _palmar), (np.flatnonzero(dorsal), _dorsal)):
         if rows.size:
-            v, a, r = law(hull, points[rows], _take(mer, rows), _take(prof, rows), _take(near, rows), eta[rows], p)
-            velocity[rows], angle[rows], region[rows] = v, a, r
-    return FlowField(velocity=velocity, region=region, gamma=near.gamma, eta=eta, angle=angle)
-
-
-_T = TypeVar("_T")
-
-
-def _take(value: _T, rows: np.ndarray) -> _T:
-    """The rows of a dataclass of per-point arrays (scalars are shared)."""
-    fields = {
-        f.name: (
-            getattr(value, f.name)[rows] if isinstance(getattr(value, f.name), np.ndarray) else getattr(value, f.name)
-        )
-        for f in dataclasses.fields(value)  # type: ignore[arg-type]
-    }
-    return type(value)(**fields)
+            subset = points[rows]
+            mer, prof, near = hull.nearest(subset)
+            e = transition(near.gamma, p.sigma1, p.gamma0, p.eta_form)
+            v, a, r = law(hull, subset, mer, prof, near, e, p)
+            velocity[rows], angle[rows], region[rows], gamma[rows], eta[rows] = v, a, r, near.gamma, e
+    return FlowField(velocity=velocity, region=region, gamma=gamma, eta=eta, angle=angle)
 
 
 Law = tuple[FloatArray, FloatArray, np.ndarray]

@@ -168,20 +168,20 @@ def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
     w = profile.half_width
     inv_w2 = 1.0 / (w * w)
     n = zx.shape[0]
-    gam = np.empty((n, 8))
-    slope = np.empty((n, 8))
-    nx = np.empty((n, 8))
-    ny = np.empty((n, 8))
-    outer = np.ones((n, 8), dtype=bool)
+    gam = np.empty((8, n))
+    slope = np.empty((8, n))
+    nx = np.empty((8, n))
+    ny = np.empty((8, n))
+    outer = np.ones((8, n), dtype=bool)
 
     # palm slab from (0, h) to p_0, direction +z1: outward normal of the back is -z2
     d = profile.palm_height - zy
-    gam[:, 0] = np.where(zx <= profile.palm_radius * (1.0 + _OVERLAP), d * d * inv_w2, np.inf)
-    slope[:, 0] = 2.0 * np.abs(d) * inv_w2
+    gam[0] = np.where(zx <= profile.palm_radius * (1.0 + _OVERLAP), d * d * inv_w2, np.inf)
+    slope[0] = 2.0 * np.abs(d) * inv_w2
     side = np.where(d >= 0.0, 1.0, -1.0)
-    nx[:, 0] = 0.0
-    ny[:, 0] = -side
-    outer[:, 0] = d >= 0.0
+    nx[0] = 0.0
+    ny[0] = -side
+    outer[0] = d >= 0.0
 
     for j in range(3):
         # disc at joint p_j
@@ -191,22 +191,22 @@ def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
         r = np.sqrt(r2)
         safe = np.where(r > 0.0, r, 1.0)
         col = 2 * j + 1
-        gam[:, col] = r2 * inv_w2
-        slope[:, col] = 2.0 * r * inv_w2
-        nx[:, col] = np.where(r > 0.0, rx / safe, 0.0)
-        ny[:, col] = np.where(r > 0.0, ry / safe, -1.0)
+        gam[col] = r2 * inv_w2
+        slope[col] = 2.0 * r * inv_w2
+        nx[col] = np.where(r > 0.0, rx / safe, 0.0)
+        ny[col] = np.where(r > 0.0, ry / safe, -1.0)
         # slab of link j+1 from p_j; outward normal of the back R(-π/2) l = (l_y, -l_x)
         lx = profile.ux[:, j]
         ly = profile.uy[:, j]
         t = (rx * lx + ry * ly) / profile.link[:, j]
         d = rx * ly - ry * lx
         col = 2 * j + 2
-        gam[:, col] = np.where((t >= -_OVERLAP) & (t <= 1.0 + _OVERLAP), d * d * inv_w2, np.inf)
-        slope[:, col] = 2.0 * np.abs(d) * inv_w2
+        gam[col] = np.where((t >= -_OVERLAP) & (t <= 1.0 + _OVERLAP), d * d * inv_w2, np.inf)
+        slope[col] = 2.0 * np.abs(d) * inv_w2
         side = np.where(d >= 0.0, 1.0, -1.0)
-        nx[:, col] = side * ly
-        ny[:, col] = -side * lx
-        outer[:, col] = d >= 0.0
+        nx[col] = side * ly
+        ny[col] = -side * lx
+        outer[col] = d >= 0.0
 
     # fingertip ellipse, Eq. (A.15), beyond the perpendicular through its centre
     lx = profile.ux[:, 2]
@@ -216,27 +216,27 @@ def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
     s = rx * lx + ry * ly
     h = rx * ly - ry * lx
     inv_a2 = 1.0 / (profile.tip_a * profile.tip_a)
-    gam[:, 7] = np.where(s >= -_OVERLAP * profile.tip_a, s * s * inv_a2 + h * h * inv_w2, np.inf)
+    gam[7] = np.where(s >= -_OVERLAP * profile.tip_a, s * s * inv_a2 + h * h * inv_w2, np.inf)
     gs = s * inv_a2
     gh = h * inv_w2
     gx = gs * lx + gh * ly
     gy = gs * ly - gh * lx
     g = np.hypot(gx, gy)
-    slope[:, 7] = 2.0 * g
+    slope[7] = 2.0 * g
     safe = np.where(g > 0.0, g, 1.0)
-    nx[:, 7] = np.where(g > 0.0, gx / safe, lx)
-    ny[:, 7] = np.where(g > 0.0, gy / safe, ly)
-    outer[:, 7] = h >= 0.0
+    nx[7] = np.where(g > 0.0, gx / safe, lx)
+    ny[7] = np.where(g > 0.0, gy / safe, ly)
+    outer[7] = h >= 0.0
 
-    feature = np.argmin(gam, axis=1)
+    feature = np.argmin(gam, axis=0)
     rows = np.arange(n)
     return Nearest(
-        gamma=gam[rows, feature],
-        nx=nx[rows, feature],
-        ny=ny[rows, feature],
-        slope=slope[rows, feature],
+        gamma=gam[feature, rows],
+        nx=nx[feature, rows],
+        ny=ny[feature, rows],
+        slope=slope[feature, rows],
         feature=feature,
-        outer=outer[rows, feature],
+        outer=outer[feature, rows],
     )
 
 
