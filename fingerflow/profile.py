@@ -389,3 +389,40 @@ def primitive_gamma(profile: Profile, zx: FloatArray, zy: FloatArray, feature: n
     tip = s * s / (profile.tip_a * profile.tip_a) + h * h * inv_w2
     out: FloatArray = np.where(feature == 7, tip, result)
     return out
+
+
+def tangent_point(profile: Profile, z_star: float) -> tuple[FloatArray, FloatArray, np.ndarray]:
+    """The point ``p_t`` where ``s_1`` touches the hull (App. B.2, Eq. (B.11)), per row.
+
+    ``s_1`` leaves the attractor along :func:`cone_direction`; ``p_t`` is the foot of the
+    perpendicular onto it from the centre of the primitive it is tangent to (a joint disc, or
+    the fingertip ellipse in coordinates where it is the unit circle), the nearest to ``z*``
+    if several touch. Where ``β`` was bounded and ``s_1`` touches nothing, ``touches`` is false
+    and ``p_t`` is NaN. Returns ``(p_tx, p_ty, touches)``.
+    """
+    w = profile.half_width
+    d1x, d1y = cone_direction(profile, z_star)
+    n = d1x.shape[0]
+    best = np.full(n, np.inf)
+    ptx = np.full(n, np.nan)
+    pty = np.full(n, np.nan)
+    for j in range(3):
+        cx, cy = profile.px[:, j], profile.py[:, j] - z_star
+        along = cx * d1x + cy * d1y
+        gap = np.abs(cx * d1y - cy * d1x) - w
+        hit = (np.abs(gap) < 1e-9) & (along > 0.0) & (along < best)
+        best = np.where(hit, along, best)
+        ptx = np.where(hit, along * d1x, ptx)
+        pty = np.where(hit, z_star + along * d1y, pty)
+    lx, ly = profile.ux[:, 2], profile.uy[:, 2]
+    a = profile.tip_a
+    sa = (-profile.tip_x * lx + (z_star - profile.tip_y) * ly) / a
+    sb = (-profile.tip_x * ly - (z_star - profile.tip_y) * lx) / w
+    da, db = (d1x * lx + d1y * ly) / a, (d1x * ly - d1y * lx) / w
+    dd = np.hypot(da, db)
+    t = -(sa * da + sb * db) / (dd * dd)  # parameter of the foot along s_1 (in z units)
+    reach = np.hypot(sa + t * da, sb + t * db)
+    hit = (np.abs(reach - 1.0) < 1e-9) & (t > 0.0) & (t < best)
+    ptx = np.where(hit, t * d1x, ptx)
+    pty = np.where(hit, z_star + t * d1y, pty)
+    return ptx, pty, np.isfinite(ptx)

@@ -102,3 +102,21 @@ def test_s1_touches_the_hull_and_leaves_the_cone_free(ff: FingerFlow, rng: np.ra
     cz1, cz2 = r * np.cos(ang), z_star + r * np.sin(ang)
     gam = np.stack([nearest(prof, cz1[:, k], cz2[:, k]).gamma for k in range(200)], axis=1)
     assert np.all(gam >= 1.0 - 1e-9)
+
+
+def test_tangent_point_is_on_the_boundary_and_on_s1(ff: FingerFlow, rng: np.random.Generator) -> None:
+    from fingerflow.profile import tangent_point
+
+    hull = ff.hull(ff.params.hand_cage + 0.4 * rng.random(20) * (ff.params.power_grasp - ff.params.hand_cage))
+    z_star = ff.params.flow.attractor_height
+    alpha = rng.uniform(0, 2 * np.pi, 2000)
+    prof = hull.profile(alpha)
+    ptx, pty, touches = tangent_point(prof, z_star)
+    d1x, d1y = cone_direction(prof, z_star)
+    assert touches.mean() > 0.5  # bounded (flat hull) elsewhere
+    g = nearest(prof, np.where(touches, ptx, 0.0), np.where(touches, pty, 0.0)).gamma
+    assert np.allclose(g[touches], 1.0, atol=1e-6)
+    cross = d1x * (pty - z_star) - d1y * ptx
+    assert np.allclose(cross[touches], 0.0, atol=1e-12)
+    # where s_1 touches nothing, β was bounded at π/2: s_1 is horizontal
+    assert np.allclose(d1y[~touches], 0.0, atol=1e-12)
