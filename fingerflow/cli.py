@@ -87,7 +87,7 @@ def cmd_reach(args: argparse.Namespace) -> dict[str, Any]:
         "median_distance_m": float(np.median(d)),
         "max_distance_m": float(d.max()),
         "max_rotation_error_deg": float(max(angles)),
-        "max_finger_error_rad": float(max(fingers)),
+        "max_finger_to_power_grasp_rad": float(max(fingers)),
     }
 
 

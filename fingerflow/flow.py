@@ -13,7 +13,8 @@ the rotation to zero on ``s_1``, which makes the flow continuous across ``s_1`` 
 ``R_1`` meets it (Remark 5; the paper obtains this on the fingertip with a virtual ellipse,
 App. B.3, which for ``a_1 > a_3`` is tangent to ``s_v``, not to the fingertip, and so loses
 tangency on the boundary; ``β`` keeps both, except at the single point ``p_t`` where they are
-incompatible when ``a_1 > a_3``):
+incompatible when ``a_1 > a_3``; ``s1_continuity="virtual_ellipse"`` gives the paper's
+construction instead, on the fingertip):
 
     β = d_s / (d_s + κ d_h),   d_s = distance to the half-line s_1,  d_h = w (√Γ - 1)
 

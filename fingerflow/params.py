@@ -15,6 +15,7 @@ from fingerflow.hull_params import DATA, HullParams
 from fingerflow.transition import ETA_FORMS
 
 FINGERS = ("thumb", "index", "middle", "ring", "little")
+DEFAULTS = DATA / "finger_flow.yaml"
 
 
 def axis_angle(axis: FloatArray, angle: float) -> FloatArray:
@@ -62,20 +63,26 @@ class FingerFlowParams:
 
     @staticmethod
     def default() -> FingerFlowParams:
-        return FingerFlowParams.from_yaml(DATA / "finger_flow.yaml")
+        return FingerFlowParams.from_dict(load_mapping(DEFAULTS), base=DATA)
 
     @staticmethod
     def from_yaml(path: str | Path) -> FingerFlowParams:
-        """Load a parameter file. ``hull`` is a mapping or a path relative to the file."""
+        """Load a parameter file over the paper's defaults: a field it leaves out keeps the
+        value of ``fingerflow/data/finger_flow.yaml``. ``hull`` is a mapping or a path
+        relative to the file."""
         file = Path(path)
         return FingerFlowParams.from_dict(load_mapping(file), base=file.parent)
 
     @staticmethod
     def from_dict(data: Any, base: Path = DATA) -> FingerFlowParams:
-        f = Fields(data, "")
+        """Parameters from a mapping laid over the defaults (unknown fields are errors)."""
+        if not isinstance(data, dict):
+            raise ConfigError(f"the parameters must be a mapping, got {data!r}")
+        merged = {**load_mapping(DEFAULTS), **data}
+        f = Fields(merged, "")
         raw_hull = f.raw("hull")
         if isinstance(raw_hull, str):
-            hull = HullParams.from_yaml(base / raw_hull)
+            hull = HullParams.from_yaml((base if "hull" in data else DATA) / raw_hull)
         else:
             hull = HullParams.from_dict(raw_hull, where="hull")
         attractor = f.vector("attractor", 3)

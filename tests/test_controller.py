@@ -132,3 +132,14 @@ def test_no_nan_or_unbounded_output_over_random_inputs(ff: FingerFlow, rng: np.r
         assert np.all(np.isfinite(out.hand_twist)) and np.all(np.isfinite(out.finger_targets))
         assert np.linalg.norm(out.hand_twist[:3]) <= ff.params.max_linear_speed * (1 + 1e-12)
         assert np.linalg.norm(out.hand_twist[3:]) <= ff.params.max_angular_speed * (1 + 1e-12)
+
+
+def test_a_parameter_file_overrides_the_papers_defaults(tmp_path: Path) -> None:
+    path = tmp_path / "mine.yaml"
+    path.write_text("gain: [4.0, 4.0, 2.0]\nobject_radius: 0.03\n")
+    ff = FingerFlow.from_yaml(path)
+    default = FingerFlow.default()
+    assert (ff.params.flow.a1, ff.params.flow.a3, ff.params.object_radius) == (4.0, 2.0, 0.03)
+    assert ff.params.flow.sigma1 == default.params.flow.sigma1
+    assert np.array_equal(ff.params.hand_cage, default.params.hand_cage)
+    assert ff.params.hull == default.params.hull
