@@ -31,8 +31,10 @@ near it: ``v ← v - min(1, 1/Γ)² n_{D,2} v_2 n_D``. On the boundary the rotat
 is orthogonal to ``n_D`` by construction, so the flow is exactly tangent there; on the static
 plane (``x2 = 0``, so ``n_{D,2} = 0``) this is the paper's Eq. (11) unchanged.
 
-Skin (ours): within ``1 ≤ Γ ≤ 1 + b`` an inward normal part of the flow is removed,
-weighted from 1 at the boundary to 0 at ``1 + b``. On the boundary the flow is already
+Skin (ours): within a distance ``b`` of the boundary (to first order, ``(Γ - 1)/|∇Γ|``) an
+inward normal part of the flow is removed, weighted from 1 at the boundary to 0 at ``b``; on
+the dorsal side for the nearest primitive and the runner-up, which a motion in ``α`` can
+bring in faster. On the boundary the flow is already
 tangent, so this changes nothing there; it keeps a discrete-time loop (or an integrator)
 from cutting into the hull where the flow turns fast, near the tangent point ``p_t``.
 
@@ -75,8 +77,8 @@ class FlowParams:
             rotation blended to zero at ``s_1`` by ``β``) or ``"virtual_ellipse"`` (the paper's
             App. B.3, on the fingertip only; tangent to the fingertip only if ``a_1 = a_3``).
         s1_blend: ``κ`` of the blend ``β`` at ``s_1``.
-        barrier: width in ``Γ`` of the skin outside the hull where an inward part of the flow
-            is removed (ours; ``0.05`` is about 0.6 mm for the default hull).
+        barrier: width [m] of the skin outside the hull where an inward part of the flow is
+            removed (ours).
     """
 
     a1: float = 5.0
@@ -87,7 +89,7 @@ class FlowParams:
     eta_form: str = "renormalised"
     s1_continuity: str = "blend"
     s1_blend: float = 1.0
-    barrier: float = 0.05
+    barrier: float = 0.001
 
 
 @dataclass(frozen=True)
@@ -102,11 +104,16 @@ class FlowField:
     angle: FloatArray
 
 
-def _barrier_weight(gamma: FloatArray, width: float) -> FloatArray:
-    """1 on and inside the boundary, falling linearly to 0 at ``Γ = 1 + width``."""
+def _barrier_weight(gamma: FloatArray, slope: FloatArray, width: float) -> FloatArray:
+    """1 on and inside the boundary, falling linearly to 0 at ``width`` [m] outside it.
+
+    The distance to the boundary is taken to first order, ``(Γ - 1)/|∇Γ|``: Γ is no distance
+    (along a short fingertip it grows fast), and a skin measured in Γ would be paper-thin there.
+    """
     if width <= 0.0:
         return np.where(gamma <= 1.0, 1.0, 0.0)
-    result: FloatArray = np.clip(1.0 - (gamma - 1.0) / width, 0.0, 1.0)
+    distance = (gamma - 1.0) / np.maximum(slope, 1e-12)
+    result: FloatArray = np.clip(1.0 - distance / width, 0.0, 1.0)
     return result
 
 
@@ -166,7 +173,9 @@ def _palmar(
     c, s = np.cos(angle), np.sin(angle)
     vz1 = c * fx - s * fy
     vz2 = s * fx + c * fy
-    inward = np.minimum(vz1 * near.nx + vz2 * near.ny, 0.0) * _barrier_weight(near.gamma, p.barrier) * ~in_cone
+    inward = (
+        np.minimum(vz1 * near.nx + vz2 * near.ny, 0.0) * _barrier_weight(near.gamma, near.slope, p.barrier) * ~in_cone
+    )
     vz1 = vz1 - inward * near.nx
     vz2 = vz2 - inward * near.ny
     inside = (near.gamma < 1.0) & ~in_cone  # the cone is hull-free by construction
@@ -202,8 +211,22 @@ def _dorsal(
     weight = np.minimum(1.0, 1.0 / np.maximum(near.gamma, 1e-12)) ** 2
     normal = n3y * v2 * weight
     v1, v2, v3 = v1 - normal * n3x, v2 - normal * n3y, v3 - normal * n3z
-    inward = np.minimum(v1 * n3x + v2 * n3y + v3 * n3z, 0.0) * _barrier_weight(near.gamma, p.barrier)
+    # the skin of the nearest primitive A
+    inward = np.minimum(v1 * n3x + v2 * n3y + v3 * n3z, 0.0) * _barrier_weight(near.gamma, near.slope, p.barrier)
+    v1, v2, v3 = v1 - inward * n3x, v2 - inward * n3y, v3 - inward * n3z
+    # and of the runner-up B: moving in α, the object can meet a primitive that sweeps in
+    # faster than the nearest (a fingertip growing between knots). The correction runs along
+    # B's normal projected onto A's tangent plane, so the flow stays tangent to A.
+    assert near.second is not None
+    m3 = hull.surface_normal(mer, near.second)
+    mx, my, mz = m3[:, 0], m3[:, 1], m3[:, 2]
+    cos_ab = mx * n3x + my * n3y + mz * n3z
+    tx, ty, tz = mx - cos_ab * n3x, my - cos_ab * n3y, mz - cos_ab * n3z
+    room = 1.0 - cos_ab * cos_ab
+    weight_b = _barrier_weight(near.second.gamma, near.second.slope, p.barrier)
+    push = np.where(room > 1e-3, np.minimum(v1 * mx + v2 * my + v3 * mz, 0.0) * weight_b / np.maximum(room, 1e-3), 0.0)
+    v1, v2, v3 = v1 - push * tx, v2 - push * ty, v3 - push * tz
     keep = near.gamma >= 1.0
-    velocity = np.stack([(v1 - inward * n3x) * keep, (v2 - inward * n3y) * keep, (v3 - inward * n3z) * keep], axis=1)
+    velocity = np.stack([v1 * keep, v2 * keep, v3 * keep], axis=1)
     region = np.where(keep, Region.DORSAL, Region.INSIDE)
     return velocity, angle, region

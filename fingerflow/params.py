@@ -100,7 +100,7 @@ class FingerFlowParams:
             eta_form=f.text("eta_form", ETA_FORMS, "renormalised"),
             s1_continuity=f.text("s1_continuity", ("blend", "virtual_ellipse"), "blend"),
             s1_blend=f.number("s1_blend", 1.0, minimum=0.0),
-            barrier=f.number("barrier", 0.05, minimum=0.0),
+            barrier=f.number("barrier", 0.001, minimum=0.0),
         )
         rot = Fields(f.raw("desired_rotation"), "desired_rotation")
         axis = rot.vector("axis", 3)

@@ -19,6 +19,7 @@ from fingerflow.profile import _OVERLAP, inflation_factor
 
 TWO_PI = 2.0 * math.pi
 Profile = tuple[float, ...]
+Primitive = tuple[float, float, float, float, int]
 
 
 class PointHull:
@@ -88,33 +89,40 @@ class PointHull:
             p2x + s3 * u3x, p2y + s3 * u3y, 0.5 * self._m * l3,
         )  # fmt: skip
 
-    def nearest(self, prof: Profile, zx: float, zy: float) -> tuple[float, float, float, float, int]:
-        """``(Γ, n_x, n_y, |∇Γ|, feature)`` of the nearest primitive, as :func:`fingerflow.profile.nearest`."""
+    def nearest(self, prof: Profile, zx: float, zy: float) -> tuple[Primitive, Primitive]:
+        """The nearest primitive and the runner-up, each ``(Γ, n_x, n_y, |∇Γ|, feature)``, as
+        :func:`fingerflow.profile.nearest`."""
         w = self.w
         inv_w2 = 1.0 / (w * w)
         d = self._h - zy
-        best = d * d * inv_w2 if zx <= self._r * (1.0 + _OVERLAP) else math.inf
         side = 1.0 if d >= 0.0 else -1.0
-        nx, ny, slope = 0.0, -side, 2.0 * abs(d) * inv_w2
-        feature = 0
+        palm = d * d * inv_w2 if zx <= self._r * (1.0 + _OVERLAP) else math.inf
+        best: Primitive = (palm, 0.0, -side, 2.0 * abs(d) * inv_w2, 0)
+        second: Primitive = (math.inf, 0.0, -1.0, 0.0, -1)
+
+        def offer(candidate: Primitive) -> None:
+            nonlocal best, second
+            if candidate[0] < best[0]:
+                best, second = candidate, best
+            elif candidate[0] < second[0]:
+                second = candidate
+
         for j in range(3):
             px, py = prof[2 * j], prof[2 * j + 1]
             lx, ly = prof[6 + 2 * j], prof[7 + 2 * j]
             rx, ry = zx - px, zy - py
             r2 = rx * rx + ry * ry
             g = r2 * inv_w2
-            if g < best:
+            if g < second[0]:
                 r = math.sqrt(r2)
-                best, slope, feature = g, 2.0 * r * inv_w2, 2 * j + 1
-                nx, ny = (rx / r, ry / r) if r > 0.0 else (0.0, -1.0)
+                offer((g, rx / r, ry / r, 2.0 * r * inv_w2, 2 * j + 1) if r > 0.0 else (g, 0.0, -1.0, 0.0, 2 * j + 1))
             t = (rx * lx + ry * ly) / prof[12 + j]
             d = rx * ly - ry * lx
             if -_OVERLAP <= t <= 1.0 + _OVERLAP:
                 g = d * d * inv_w2
-                if g < best:
+                if g < second[0]:
                     side = 1.0 if d >= 0.0 else -1.0
-                    best, nx, ny, slope = g, side * ly, -side * lx, 2.0 * abs(d) * inv_w2
-                    feature = 2 * j + 2
+                    offer((g, side * ly, -side * lx, 2.0 * abs(d) * inv_w2, 2 * j + 2))
         lx, ly = prof[10], prof[11]
         tip_a = prof[17]
         rx, ry = zx - prof[15], zy - prof[16]
@@ -123,13 +131,12 @@ class PointHull:
             h = rx * ly - ry * lx
             inv_a2 = 1.0 / (tip_a * tip_a)
             g = s * s * inv_a2 + h * h * inv_w2
-            if g < best:
+            if g < second[0]:
                 gs, gh = s * inv_a2, h * inv_w2
                 gx, gy = gs * lx + gh * ly, gs * ly - gh * lx
                 norm = math.hypot(gx, gy)
-                best, slope, feature = g, 2.0 * norm, 7
-                nx, ny = (gx / norm, gy / norm) if norm > 0.0 else (lx, ly)
-        return best, nx, ny, slope, feature
+                offer((g, gx / norm, gy / norm, 2.0 * norm, 7) if norm > 0.0 else (g, lx, ly, 0.0, 7))
+        return best, second
 
     def cone(self, prof: Profile, z_star: float) -> tuple[float, float]:
         """``d_1``, as :func:`fingerflow.profile.cone_direction`."""
@@ -255,10 +262,10 @@ def _eta(gamma: float, p: FlowParams) -> float:
     return min(1.0, eta / (0.5 * (1.0 - math.tanh(p.sigma1 * (1.0 - p.gamma0)))))
 
 
-def _barrier(gamma: float, width: float) -> float:
+def _barrier(gamma: float, slope: float, width: float) -> float:
     if width <= 0.0:
         return 1.0 if gamma <= 1.0 else 0.0
-    return min(max(1.0 - (gamma - 1.0) / width, 0.0), 1.0)
+    return min(max(1.0 - (gamma - 1.0) / max(slope, 1e-12) / width, 0.0), 1.0)
 
 
 def point_flow(
@@ -268,7 +275,8 @@ def point_flow(
     alpha = math.atan2(x2, x1) % TWO_PI
     rho = math.hypot(x1, x2)
     prof = hull.profile(alpha)
-    gamma, nx, ny, slope, feature = hull.nearest(prof, rho, x3)
+    first, second = hull.nearest(prof, rho, x3)
+    gamma, nx, ny, slope, feature = first
     eta = _eta(gamma, p)
     dz = x3 - p.attractor_height
     if x3 >= 0.0:
@@ -298,7 +306,7 @@ def point_flow(
         c, s = math.cos(angle), math.sin(angle)
         vz1 = c * fx - s * fy
         vz2 = s * fx + c * fy
-        inward = min(vz1 * nx + vz2 * ny, 0.0) * _barrier(gamma, p.barrier)
+        inward = min(vz1 * nx + vz2 * ny, 0.0) * _barrier(gamma, slope, p.barrier)
         vz1 -= inward * nx
         vz2 -= inward * ny
         return (vz1 * ca, vz1 * sa, vz2), Region.PALMAR, gamma, eta, angle
@@ -315,5 +323,15 @@ def point_flow(
     v2 = -p.a1 * x2
     normal = n3y * v2 * min(1.0, 1.0 / max(gamma, 1e-12)) ** 2
     v1, v2, v3 = v1 - normal * n3x, v2 - normal * n3y, v3 - normal * n3z
-    inward = min(v1 * n3x + v2 * n3y + v3 * n3z, 0.0) * _barrier(gamma, p.barrier)
-    return (v1 - inward * n3x, v2 - inward * n3y, v3 - inward * n3z), Region.DORSAL, gamma, eta, angle
+    inward = min(v1 * n3x + v2 * n3y + v3 * n3z, 0.0) * _barrier(gamma, slope, p.barrier)
+    v1, v2, v3 = v1 - inward * n3x, v2 - inward * n3y, v3 - inward * n3z
+    g2, mx, my, slope2, feature2 = second
+    mx, my, mz = hull.surface_normal(alpha, rho, x3, mx, my, slope2, feature2)
+    cos_ab = mx * n3x + my * n3y + mz * n3z
+    room = 1.0 - cos_ab * cos_ab
+    if room > 1e-3:  # normals ≥ 1.8° apart; else A's skin already holds B
+        push = min(v1 * mx + v2 * my + v3 * mz, 0.0) * _barrier(g2, slope2, p.barrier) / room
+        v1 -= push * (mx - cos_ab * n3x)
+        v2 -= push * (my - cos_ab * n3y)
+        v3 -= push * (mz - cos_ab * n3z)
+    return (v1, v2, v3), Region.DORSAL, gamma, eta, angle

@@ -147,7 +147,8 @@ def build_profile(params: HullParams, m: float, joints: FloatArray, lengths: Flo
 
 @dataclass(frozen=True)
 class Nearest:
-    """Metric, outward normal and slope ``|∇_z Γ|`` [1/m] of the nearest primitive (arrays (N,))."""
+    """Metric, outward normal and slope ``|∇_z Γ|`` [1/m] of the nearest primitive (arrays (N,)),
+    and the same for the runner-up in ``second`` (whose own ``second`` is None)."""
 
     gamma: FloatArray
     nx: FloatArray
@@ -155,6 +156,7 @@ class Nearest:
     slope: FloatArray
     feature: np.ndarray
     outer: np.ndarray
+    second: Nearest | None = None
 
 
 def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
@@ -230,13 +232,25 @@ def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
 
     feature = np.argmin(gam, axis=0)
     rows = np.arange(n)
+    best = gam[feature, rows]
+    gam[feature, rows] = np.inf
+    other = np.argmin(gam, axis=0)
+    second = Nearest(
+        gamma=gam[other, rows],
+        nx=nx[other, rows],
+        ny=ny[other, rows],
+        slope=slope[other, rows],
+        feature=other,
+        outer=outer[other, rows],
+    )
     return Nearest(
-        gamma=gam[feature, rows],
+        gamma=best,
         nx=nx[feature, rows],
         ny=ny[feature, rows],
         slope=slope[feature, rows],
         feature=feature,
         outer=outer[feature, rows],
+        second=second,
     )
 
 

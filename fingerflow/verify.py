@@ -196,14 +196,22 @@ def seam_jumps(
     Seams: the tangent line ``s_1`` (Remark 5), the borders between the regions ``R_r``,
     ``R_c``, ``R_t`` on the back of the fingers and palm (App. A.4), the knot angles ``α_k``
     (App. A.2), and the dorsal plane ``x3 = 0`` (the paper's known discontinuity, Sec. 6.5).
-    Points within 1 mm of the hull or of another seam are left out.
+    Points within 1 mm of another seam, or of the hull's skin (1 mm plus ``barrier``, by
+    the first-order distance ``(Γ - 1)/|∇Γ|``), are left out: at the tangent point ``p_t``
+    tangency and continuity across ``s_1`` cannot both hold, and the skin keeps tangency.
     """
     from fingerflow.profile import cone_direction
 
     hull = ff.hull(q_fingers)
     w = hull.half_width
     z_star = ff.params.flow.attractor_height
-    near_hull = (1.0 + 1e-3 / w) ** 2
+    clearance = 1e-3 + ff.params.flow.barrier
+
+    def clear(points: FloatArray) -> np.ndarray:
+        near = hull.nearest(points)[2]
+        result: np.ndarray = (near.gamma - 1.0) / np.maximum(near.slope, 1e-12) > clearance
+        return result
+
     out: dict[str, float] = {}
 
     # s_1: the half-line from z* along d_1
@@ -215,7 +223,7 @@ def seam_jumps(
     nx, ny = d1y, -d1x  # points into R_1
     a = _meridian(alpha, zx - step * nx, zy - step * ny)
     b = _meridian(alpha, zx + step * nx, zy + step * ny)
-    keep = (hull.gamma(b) > near_hull) & (zx > 1e-3)
+    keep = clear(b) & (zx > 1e-3)
     out["s1"] = float(_relative_jump(ff, q_fingers, a[keep], b[keep]).max(initial=0.0))
 
     # borders of R_r / R_c / R_t on the back: lines along the outward normal at each joint,
@@ -235,7 +243,7 @@ def seam_jumps(
     zx, zy = ox + dist * ly, oy - dist * lx
     a = _meridian(alpha, zx - step * lx, zy - step * ly)
     b = _meridian(alpha, zx + step * lx, zy + step * ly)
-    seam_free = (np.abs(zy) > 1e-3) & (zx > 1e-3) & (hull.gamma(a) > near_hull)
+    seam_free = (np.abs(zy) > 1e-3) & (zx > 1e-3) & clear(a)
     field = ff.object_flow_batch(a, q_fingers)
     keep = seam_free & np.isfinite(field).all(axis=1)
     out["region_borders"] = float(_relative_jump(ff, q_fingers, a[keep], b[keep]).max(initial=0.0))
@@ -247,7 +255,7 @@ def seam_jumps(
     z2 = z_star + rng.uniform(-0.5, 0.5, samples)
     a = _meridian(alpha - step / z1, z1, z2)
     b = _meridian(alpha + step / z1, z1, z2)
-    keep = (hull.gamma(a) > near_hull) & (np.abs(z2) > 1e-3)
+    keep = clear(a) & (np.abs(z2) > 1e-3)
     out["knots"] = float(_relative_jump(ff, q_fingers, a[keep], b[keep]).max(initial=0.0))
 
     # the dorsal plane x3 = 0
@@ -255,7 +263,7 @@ def seam_jumps(
     z1 = rng.uniform(1e-3, 0.5, samples)
     a = _meridian(alpha, z1, np.full(samples, -step))
     b = _meridian(alpha, z1, np.full(samples, step))
-    keep = hull.gamma(a) > near_hull
+    keep = clear(a)
     jumps = _relative_jump(ff, q_fingers, a[keep], b[keep])
     out["dorsal_plane_max"] = float(jumps.max(initial=0.0))
     out["dorsal_plane_median"] = float(np.median(jumps)) if jumps.size else 0.0

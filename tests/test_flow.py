@@ -14,10 +14,17 @@ def _configs(ff: FingerFlow, rng: np.random.Generator, count: int = 4) -> list[n
 
 
 def test_flow_is_tangent_on_the_boundary(ff: FingerFlow, rng: np.random.Generator) -> None:
+    """|n·f| ≤ 1e-9 |f| on the boundary, except within 1 µm of the tangent point p_t, where
+    with a_1 > a_3 tangency and continuity across s_1 cannot both hold."""
+    from fingerflow.profile import tangent_point
+
     checked = {Region.PALMAR: 0, Region.DORSAL: 0}
     for q in _configs(ff, rng):
         hull = ff.hull(q)
         pts = boundary_points(hull, 4000, rng)
+        mer, prof, _ = hull.nearest(pts)
+        ptx, pty, _ = tangent_point(prof, ff.params.flow.attractor_height)
+        pts = pts[~(np.hypot(mer.rho - ptx, mer.x3 - pty) < 1e-6)]
         field = semi_tangent_flow(hull, pts, ff.params.flow)
         normal = hull.normal(pts)
         f = field.velocity
@@ -81,7 +88,10 @@ def test_dorsal_flow_on_the_static_plane_is_eq_11(ff: FingerFlow, rng: np.random
     q = ff.params.hand_cage
     hull = ff.hull(q)
     pts = np.stack([rng.uniform(-0.4, 0.4, 3000), np.zeros(3000), rng.uniform(-0.45, -1e-4, 3000)], axis=1)
-    pts = pts[hull.gamma(pts) > 1.0 + ff.params.flow.barrier]  # outside the skin
+    near = hull.nearest(pts)[2]
+    assert near.second is not None
+    skin = ff.params.flow.barrier  # outside the skin of the nearest primitive and the runner-up
+    pts = pts[((near.gamma - 1) / near.slope > skin) & ((near.second.gamma - 1) / near.second.slope > skin)]
     field = semi_tangent_flow(hull, pts, ff.params.flow)
     err = pts - ff.attractor
     lin = -np.array([5.0, 5.0, 3.0]) * err

@@ -28,4 +28,4 @@ power_grasp:                     # q_{f,d} [rad]
 max_linear_speed: 3.0            # [m/s] safety bound on |v| (ours)
 max_angular_speed: 6.0           # [rad/s] safety bound on |ω| (ours)
 compensate_rotation: true        # v = -f_t - ω × x, so the object moves by f_t in {H} (ours; paper: false)
-barrier: 0.05                    # skin width in Γ where an inward flow part is removed (ours)
+barrier: 0.001                   # [m] skin outside the hull where inward flow is removed (ours)
