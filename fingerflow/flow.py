@@ -44,8 +44,10 @@ Inside the extended hull (``Γ < 1``) the reference is zero: the object is taken
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from enum import IntEnum
+from typing import TypeVar
 
 import numpy as np
 
@@ -115,6 +117,19 @@ def _barrier_weight(gamma: FloatArray, slope: FloatArray, width: float) -> Float
     distance = (gamma - 1.0) / np.maximum(slope, 1e-12)
     result: FloatArray = np.clip(1.0 - distance / width, 0.0, 1.0)
     return result
+
+
+_T = TypeVar("_T")
+
+
+def _rows(value: _T, rows: np.ndarray) -> _T:
+    """Some rows of a dataclass of per-point arrays (nested dataclasses dropped)."""
+    fields = {f.name: getattr(value, f.name) for f in dataclasses.fields(value)}  # type: ignore[arg-type]
+    taken = {
+        k: (v[rows] if isinstance(v, np.ndarray) else None if dataclasses.is_dataclass(v) else v)
+        for k, v in fields.items()
+    }
+    return type(value)(**taken)
 
 
 def semi_tangent_flow(hull: HandHull, points: FloatArray, p: FlowParams) -> FlowField:
@@ -218,14 +233,20 @@ def _dorsal(
     # faster than the nearest (a fingertip growing between knots). The correction runs along
     # B's normal projected onto A's tangent plane, so the flow stays tangent to A.
     assert near.second is not None
-    m3 = hull.surface_normal(mer, near.second)
-    mx, my, mz = m3[:, 0], m3[:, 1], m3[:, 2]
-    cos_ab = mx * n3x + my * n3y + mz * n3z
-    tx, ty, tz = mx - cos_ab * n3x, my - cos_ab * n3y, mz - cos_ab * n3z
-    room = 1.0 - cos_ab * cos_ab
     weight_b = _barrier_weight(near.second.gamma, near.second.slope, p.barrier)
-    push = np.where(room > 1e-3, np.minimum(v1 * mx + v2 * my + v3 * mz, 0.0) * weight_b / np.maximum(room, 1e-3), 0.0)
-    v1, v2, v3 = v1 - push * tx, v2 - push * ty, v3 - push * tz
+    rows = np.flatnonzero(weight_b > 0.0)
+    if rows.size:
+        m3 = hull.surface_normal(_rows(mer, rows), _rows(near.second, rows))
+        mx, my, mz = m3[:, 0], m3[:, 1], m3[:, 2]
+        ax, ay, az = n3x[rows], n3y[rows], n3z[rows]
+        b1, b2, b3 = v1[rows], v2[rows], v3[rows]
+        cos_ab = mx * ax + my * ay + mz * az
+        room = 1.0 - cos_ab * cos_ab
+        inward = np.minimum(b1 * mx + b2 * my + b3 * mz, 0.0) * weight_b[rows]
+        push = np.where(room > 1e-3, inward / np.maximum(room, 1e-3), 0.0)
+        v1[rows] = b1 - push * (mx - cos_ab * ax)
+        v2[rows] = b2 - push * (my - cos_ab * ay)
+        v3[rows] = b3 - push * (mz - cos_ab * az)
     keep = near.gamma >= 1.0
     velocity = np.stack([v1 * keep, v2 * keep, v3 * keep], axis=1)
     region = np.where(keep, Region.DORSAL, Region.INSIDE)

@@ -326,12 +326,14 @@ def point_flow(
     inward = min(v1 * n3x + v2 * n3y + v3 * n3z, 0.0) * _barrier(gamma, slope, p.barrier)
     v1, v2, v3 = v1 - inward * n3x, v2 - inward * n3y, v3 - inward * n3z
     g2, mx, my, slope2, feature2 = second
-    mx, my, mz = hull.surface_normal(alpha, rho, x3, mx, my, slope2, feature2)
-    cos_ab = mx * n3x + my * n3y + mz * n3z
-    room = 1.0 - cos_ab * cos_ab
-    if room > 1e-3:  # normals ≥ 1.8° apart; else A's skin already holds B
-        push = min(v1 * mx + v2 * my + v3 * mz, 0.0) * _barrier(g2, slope2, p.barrier) / room
-        v1 -= push * (mx - cos_ab * n3x)
-        v2 -= push * (my - cos_ab * n3y)
-        v3 -= push * (mz - cos_ab * n3z)
+    weight = _barrier(g2, slope2, p.barrier)
+    if weight > 0.0:
+        mx, my, mz = hull.surface_normal(alpha, rho, x3, mx, my, slope2, feature2)
+        cos_ab = mx * n3x + my * n3y + mz * n3z
+        room = 1.0 - cos_ab * cos_ab
+        if room > 1e-3:  # normals ≥ 1.8° apart; else A's skin already holds B
+            push = min(v1 * mx + v2 * my + v3 * mz, 0.0) * weight / room
+            v1 -= push * (mx - cos_ab * n3x)
+            v2 -= push * (my - cos_ab * n3y)
+            v3 -= push * (mz - cos_ab * n3z)
     return (v1, v2, v3), Region.DORSAL, gamma, eta, angle
