@@ -29,8 +29,9 @@ def test_free_flying_hand_reaches_the_grasp_pose_with_the_cage(ff: FingerFlow, r
     reason=(
         "known miss: with the fingers following finger_targets, the closing law (Q_f of Table D.9"
         " gives ε ≈ 0.45 at 10 cm along x1) curls the fingertips over objects still ~10 cm from x*;"
-        " inside the extended hull the reference is zero, so they stall (60 starts: 19 with exact"
-        " following, 3 with a 0.1 s finger lag). See `fingerflow reach`."
+        " inside the extended hull the reference is zero, so they stall (`fingerflow reach --trials 50 --seed 7`:"
+        " 18 of 50 stall with exact following, 3 with a 0.1 s finger lag). "
+        "See `fingerflow reach`."
     ),
     strict=False,
 )
