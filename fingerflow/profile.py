@@ -155,7 +155,6 @@ class Nearest:
     ny: FloatArray
     slope: FloatArray
     feature: np.ndarray
-    outer: np.ndarray
     second: Nearest | None = None
 
 
@@ -164,8 +163,6 @@ def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
 
     The normal of a slab is ``±R(-π/2) l`` (Eq. (B.3)), of a disc the radial direction
     (Eq. (B.4), centred at the joint), of the tip ``Q_t (z - p_{c,3})`` normalised (Eq. (B.5)).
-    ``outer`` is true on the convex (back) side of the chain, where the paper's regions
-    ``R_r``, ``R_c``, ``R_t`` lie; false on the palmar (inner) side of the links.
     """
     w = profile.half_width
     inv_w2 = 1.0 / (w * w)
@@ -174,7 +171,6 @@ def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
     slope = np.empty((8, n))
     nx = np.empty((8, n))
     ny = np.empty((8, n))
-    outer = np.ones((8, n), dtype=bool)
 
     # palm slab from (0, h) to p_0, direction +z1: outward normal of the back is -z2
     d = profile.palm_height - zy
@@ -183,7 +179,6 @@ def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
     side = np.where(d >= 0.0, 1.0, -1.0)
     nx[0] = 0.0
     ny[0] = -side
-    outer[0] = d >= 0.0
 
     for j in range(3):
         # disc at joint p_j
@@ -208,7 +203,6 @@ def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
         side = np.where(d >= 0.0, 1.0, -1.0)
         nx[col] = side * ly
         ny[col] = -side * lx
-        outer[col] = d >= 0.0
 
     # fingertip ellipse, Eq. (A.15), beyond the perpendicular through its centre
     lx = profile.ux[:, 2]
@@ -228,7 +222,6 @@ def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
     safe = np.where(g > 0.0, g, 1.0)
     nx[7] = np.where(g > 0.0, gx / safe, lx)
     ny[7] = np.where(g > 0.0, gy / safe, ly)
-    outer[7] = h >= 0.0
 
     feature = np.argmin(gam, axis=0)
     rows = np.arange(n)
@@ -241,7 +234,6 @@ def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
         ny=ny[other, rows],
         slope=slope[other, rows],
         feature=other,
-        outer=outer[other, rows],
     )
     return Nearest(
         gamma=best,
@@ -249,7 +241,6 @@ def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:
         ny=ny[feature, rows],
         slope=slope[feature, rows],
         feature=feature,
-        outer=outer[feature, rows],
         second=second,
     )
 

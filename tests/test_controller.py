@@ -33,6 +33,9 @@ def test_step_returns_immutable_references(ff: FingerFlow) -> None:
     assert np.allclose(still.hand_twist[3:], 0.0)
     assert np.allclose(still.hand_twist[:3], -ff.object_flow(np.array([0.25, 0.05, 0.15]), q))
     assert 0.0 < out.closing < 1.0
+    from fingerflow.fingers import closing_ratio
+
+    assert np.isclose(out.closing, closing_ratio(np.array([0.25, 0.05, 0.15]) - ff.attractor, ff.params.finger_gain))
     # feed-forward of the object's twist
     chi = np.array([0.1, 0.0, 0.0, 0.0, 0.0, 0.2])
     near = ff.params.desired_rotation @ np.array(
