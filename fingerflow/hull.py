@@ -19,12 +19,13 @@ from fingerflow.profile import (
     Feature,
     Nearest,
     Profile,
+    alpha_slope,
     build_profile,
     inflation_factor,
     interpolate,
+    interpolate_slope,
     knot_joints,
     nearest,
-    primitive_gamma,
 )
 
 
@@ -102,18 +103,18 @@ class HandHull:
 
         ``∇Γ = ∂Γ/∂ρ ê_ρ + (1/ρ) ∂Γ/∂α ê_α + ∂Γ/∂x3 ê_3``; the profile changes with ``α``
         (Eq. (A.8)-(A.9)), so a point that moves in ``α`` sees the hull's slope in ``α``. The
-        ``α``-derivative is a central difference, at fixed ``(ρ, x3)``, of the nearest
-        primitive's ``Γ_i`` (the interpolation is C¹ in ``α``). The palm and its disc at ``p_0``
-        do not change with ``α``.
+        ``α``-derivative is that of the nearest primitive's ``Γ_i`` at fixed ``(ρ, x3)``
+        (:func:`fingerflow.profile.alpha_slope`; the interpolation is C¹ in ``α``).
         """
-        step = 1e-6
         azimuthal = np.zeros_like(mer.rho)
         rows = np.flatnonzero(near.feature > Feature.JOINT_0)
         if rows.size:
-            alpha, rho, x3, feature = mer.alpha[rows], mer.rho[rows], mer.x3[rows], near.feature[rows]
-            plus = primitive_gamma(self.profile(alpha + step), rho, x3, feature)
-            minus = primitive_gamma(self.profile(alpha - step), rho, x3, feature)
-            azimuthal[rows] = (plus - minus) / (2.0 * step) / np.maximum(rho, 1e-9)
+            alpha, rho, x3 = mer.alpha[rows], mer.rho[rows], mer.x3[rows]
+            table = interpolate(alpha, self._knot_alpha, self._knot_table)
+            slope = interpolate_slope(alpha, self._knot_alpha, self._knot_table)
+            prof = build_profile(self.params, self.m, table[:, :3], table[:, 3:])
+            gamma_slope = alpha_slope(prof, slope[:, :3], slope[:, 3:], self.m, rho, x3, near.feature[rows])
+            azimuthal[rows] = gamma_slope / np.maximum(rho, 1e-9)
         ca, sa = np.cos(mer.alpha), np.sin(mer.alpha)
         radial = near.slope * near.nx
         gx = radial * ca - azimuthal * sa

@@ -167,20 +167,47 @@ class PointHull:
         beta = min(max(beta, 0.0), 0.5 * math.pi)
         return math.sin(beta), math.cos(beta)
 
-    def primitive_gamma(self, prof: Profile, zx: float, zy: float, feature: int) -> float:
-        """As :func:`fingerflow.profile.primitive_gamma` (features 2..7)."""
+    def alpha_slope(self, alpha: float, prof: Profile, zx: float, zy: float, feature: int) -> float:
+        """As :func:`fingerflow.profile.alpha_slope` (``prof`` posed at ``alpha``)."""
+        ext = self._ext
+        a = alpha % TWO_PI
+        if a < ext[0]:
+            a += TWO_PI
+        k = min(max(bisect_right(ext, a) - 1, 0), len(self._q) - 1)
+        span = ext[k + 1] - ext[k]
+        t = (a - ext[k]) / span
+        rate = 6.0 * t * (1.0 - t) / span
+        n = (k + 1) % len(self._q)
+        qk, qn, lk, ln = self._q[k], self._q[n], self._l[k], self._l[n]
+        dt1 = (qn[0] - qk[0]) * rate
+        dt2 = dt1 + (qn[1] - qk[1]) * rate
+        dt3 = dt2 + (qn[2] - qk[2]) * rate
+        dl1, dl2, dl3 = (ln[0] - lk[0]) * rate, (ln[1] - lk[1]) * rate, (ln[2] - lk[2]) * rate
+        u1x, u1y, u2x, u2y, u3x, u3y = prof[6:12]
+        l1, l2, half = prof[12], prof[13], prof[14]
+        d1x, d1y = dl1 * u1x - l1 * dt1 * u1y, dl1 * u1y + l1 * dt1 * u1x
+        d2x, d2y = d1x + dl2 * u2x - l2 * dt2 * u2y, d1y + dl2 * u2y + l2 * dt2 * u2x
         inv_w2 = 1.0 / (self.w * self.w)
         if feature == 7:
-            lx, ly = prof[10], prof[11]
+            m = self._m
+            cx = d2x + 0.25 * (m + 1.0) * dl3 * u3x - half * dt3 * u3y
+            cy = d2y + 0.25 * (m + 1.0) * dl3 * u3y + half * dt3 * u3x
             rx, ry = zx - prof[15], zy - prof[16]
-            s, h = rx * lx + ry * ly, rx * ly - ry * lx
-            return s * s / (prof[17] * prof[17]) + h * h * inv_w2
+            s, h = rx * u3x + ry * u3y, rx * u3y - ry * u3x
+            ds = -(cx * u3x + cy * u3y) - h * dt3
+            dh = -(cx * u3y - cy * u3x) + s * dt3
+            tip_a = prof[17]
+            da = 0.5 * m * dl3
+            return 2.0 * s * ds / (tip_a * tip_a) - 2.0 * s * s * da / (tip_a * tip_a * tip_a) + 2.0 * h * dh * inv_w2
         j = (feature - 1) // 2
+        dpx, dpy = ((0.0, 0.0), (d1x, d1y), (d2x, d2y))[j]
         rx, ry = zx - prof[2 * j], zy - prof[2 * j + 1]
-        if feature % 2:
-            return (rx * rx + ry * ry) * inv_w2
-        d = rx * prof[7 + 2 * j] - ry * prof[6 + 2 * j]
-        return d * d * inv_w2
+        if feature % 2:  # the disc at p_j
+            return -2.0 * (rx * dpx + ry * dpy) * inv_w2
+        lx, ly, dtheta = prof[6 + 2 * j], prof[7 + 2 * j], (dt1, dt2, dt3)[j]
+        d = rx * ly - ry * lx
+        dd = -(dpx * ly - dpy * lx) + (rx * lx + ry * ly) * dtheta
+        return 2.0 * d * dd * inv_w2
 
     def virtual_normal(
         self, prof: Profile, zx: float, zy: float, z_star: float, d1x: float, d1y: float, a1: float, a3: float
@@ -229,15 +256,12 @@ class PointHull:
         return gx / norm, gy / norm, touches and ok and clockwise_p <= clockwise_t
 
     def surface_normal(
-        self, alpha: float, rho: float, x3: float, nx: float, ny: float, slope: float, feature: int
+        self, alpha: float, prof: Profile, rho: float, x3: float, nx: float, ny: float, slope: float, feature: int
     ) -> tuple[float, float, float]:
         """``∇Γ/|∇Γ|`` in 3-D, as :meth:`fingerflow.hull.HandHull.surface_normal`."""
-        step = 1e-6
         azimuthal = 0.0
         if feature > 1:  # the palm and the disc at p_0 do not change with α
-            plus = self.primitive_gamma(self.profile(alpha + step), rho, x3, feature)
-            minus = self.primitive_gamma(self.profile(alpha - step), rho, x3, feature)
-            azimuthal = (plus - minus) / (2.0 * step) / max(rho, 1e-9)
+            azimuthal = self.alpha_slope(alpha, prof, rho, x3, feature) / max(rho, 1e-9)
         ca, sa = math.cos(alpha), math.sin(alpha)
         radial = slope * nx
         gx = radial * ca - azimuthal * sa
@@ -310,7 +334,7 @@ def point_flow(
         vz1 -= inward * nx
         vz2 -= inward * ny
         return (vz1 * ca, vz1 * sa, vz2), Region.PALMAR, gamma, eta, angle
-    n3x, n3y, n3z = hull.surface_normal(alpha, rho, x3, nx, ny, slope, feature)
+    n3x, n3y, n3z = hull.surface_normal(alpha, prof, rho, x3, nx, ny, slope, feature)
     ns = math.hypot(n3x, n3z)
     esx, esz = (1.0, 0.0) if ns < 1e-12 else (-n3z / ns, n3x / ns)
     gx, gz = -p.a1 * x1, -p.a3 * dz
@@ -328,7 +352,7 @@ def point_flow(
     g2, mx, my, slope2, feature2 = second
     weight = _barrier(g2, slope2, p.barrier)
     if weight > 0.0:
-        mx, my, mz = hull.surface_normal(alpha, rho, x3, mx, my, slope2, feature2)
+        mx, my, mz = hull.surface_normal(alpha, prof, rho, x3, mx, my, slope2, feature2)
         cos_ab = mx * n3x + my * n3y + mz * n3z
         room = 1.0 - cos_ab * cos_ab
         if room > 1e-3:  # normals ≥ 1.8° apart; else A's skin already holds B

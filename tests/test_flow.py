@@ -109,7 +109,7 @@ def test_batch_equals_the_scalar_path(ff: FingerFlow, rng: np.random.Generator) 
         pts = ff.attractor + rng.uniform(-0.6, 0.6, (300, 3))
         batch = ff.object_flow_batch(pts, q)
         single = np.array([ff.object_flow(p, q) for p in pts])
-        assert np.allclose(batch, single, rtol=1e-8, atol=1e-12)  # the α-slope is a central difference
+        assert np.allclose(batch, single, rtol=1e-8, atol=1e-12)  # the paths round differently
 
 
 @pytest.mark.parametrize("form", ["renormalised", "paper"])

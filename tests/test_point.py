@@ -16,7 +16,7 @@ from tests.geometry import boundary_points
 @pytest.mark.parametrize("continuity", ["blend", "virtual_ellipse"])
 def test_point_path_equals_the_vectorised_path(ff: FingerFlow, rng: np.random.Generator, continuity: str) -> None:
     """Same region everywhere; same flow to 1e-7 relative (the two paths round differently at
-    1e-9 from s_1, where β divides small distances, and in the central difference of ∂Γ/∂α)."""
+    1e-9 from s_1, where β divides small distances)."""
     ff = FingerFlow(ff.params.with_changes(flow=dataclasses.replace(ff.params.flow, s1_continuity=continuity)))
     p = ff.params
     for q in sample_configurations(ff, 3, 0.6, rng):

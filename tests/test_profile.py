@@ -120,3 +120,27 @@ def test_tangent_point_is_on_the_boundary_and_on_s1(ff: FingerFlow, rng: np.rand
     assert np.allclose(cross[touches], 0.0, atol=1e-12)
     # where s_1 touches nothing, β was bounded at π/2: s_1 is horizontal
     assert np.allclose(d1y[~touches], 0.0, atol=1e-12)
+
+
+def test_alpha_slope_matches_finite_differences(ff: FingerFlow, rng: np.random.Generator) -> None:
+    from fingerflow.profile import alpha_slope, interpolate_slope, primitive_gamma
+
+    q = ff.params.hand_cage + 0.5 * rng.random(20) * (ff.params.power_grasp - ff.params.hand_cage)
+    hull = ff.hull(q)
+    n = 4000
+    alpha = rng.uniform(0, 2 * np.pi, n)
+    z1 = rng.uniform(0.0, 0.3, n)
+    z2 = rng.uniform(-0.2, 0.3, n)
+    feature = rng.integers(2, 8, n)
+    table = np.concatenate([hull.knot_joints, ff.params.hull.knot_lengths], axis=1)
+    slope = interpolate_slope(alpha, ff.params.hull.knot_alphas, table)
+    exact = alpha_slope(hull.profile(alpha), slope[:, :3], slope[:, 3:], hull.m, z1, z2, feature)
+    h = 1e-6
+    plus = primitive_gamma(hull.profile(alpha + h), z1, z2, feature)
+    minus = primitive_gamma(hull.profile(alpha - h), z1, z2, feature)
+    numeric = (plus - minus) / (2 * h)
+    # away from the knots (the slope of q̂ is continuous, its second derivative is not)
+    knots = ff.params.hull.knot_alphas
+    gap = np.min(np.abs(np.angle(np.exp(1j * (alpha[:, None] - knots[None, :])))), axis=1)
+    ok = gap > 1e-4
+    assert np.allclose(exact[ok], numeric[ok], rtol=1e-5, atol=1e-6 * np.abs(numeric).max())
