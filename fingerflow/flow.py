@@ -54,7 +54,9 @@ import numpy as np
 from fingerflow._checks import FloatArray
 from fingerflow.hull import HandHull, MeridianPoints
 from fingerflow.profile import Feature, Nearest, Profile, cone_direction, virtual_ellipse_normal
-from fingerflow.transition import transition
+from fingerflow.transition import ETA_FORMS, transition
+
+S1_CONTINUITY = ("blend", "virtual_ellipse")
 
 
 class Region(IntEnum):
@@ -92,6 +94,18 @@ class FlowParams:
     s1_continuity: str = "blend"
     s1_blend: float = 1.0
     barrier: float = 0.001
+
+    def __post_init__(self) -> None:
+        if not self.a1 >= self.a3 > 0.0:
+            raise ValueError(f"gain: need a1 >= a3 > 0 (Eq. (4)), got a1={self.a1!r}, a3={self.a3!r}")
+        for name in ("sigma1", "gamma0", "s1_blend", "barrier"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0.0) or (name == "sigma1" and value == 0.0):
+                raise ValueError(f"{name}: must be finite and {'> 0' if name == 'sigma1' else '>= 0'}, got {value!r}")
+        if self.eta_form not in ETA_FORMS:
+            raise ValueError(f"eta_form: must be one of {list(ETA_FORMS)}, got {self.eta_form!r}")
+        if self.s1_continuity not in S1_CONTINUITY:
+            raise ValueError(f"s1_continuity: must be one of {list(S1_CONTINUITY)}, got {self.s1_continuity!r}")
 
 
 @dataclass(frozen=True)

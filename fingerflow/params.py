@@ -10,7 +10,7 @@ import numpy as np
 
 from fingerflow._checks import FloatArray
 from fingerflow._yaml import ConfigError, Fields, load_mapping
-from fingerflow.flow import FlowParams
+from fingerflow.flow import S1_CONTINUITY, FlowParams
 from fingerflow.hull_params import DATA, HullParams
 from fingerflow.transition import ETA_FORMS
 
@@ -98,7 +98,7 @@ class FingerFlowParams:
             sigma1=f.number("sigma1", minimum=0.0, exclusive=True),
             gamma0=f.number("gamma0", minimum=0.0),
             eta_form=f.text("eta_form", ETA_FORMS, "renormalised"),
-            s1_continuity=f.text("s1_continuity", ("blend", "virtual_ellipse"), "blend"),
+            s1_continuity=f.text("s1_continuity", S1_CONTINUITY, "blend"),
             s1_blend=f.number("s1_blend", 1.0, minimum=0.0),
             barrier=f.number("barrier", 0.001, minimum=0.0),
         )

@@ -146,3 +146,17 @@ def test_a_parameter_file_overrides_the_papers_defaults(tmp_path: Path) -> None:
     assert ff.params.flow.sigma1 == default.params.flow.sigma1
     assert np.array_equal(ff.params.hand_cage, default.params.hand_cage)
     assert ff.params.hull == default.params.hull
+
+
+def test_flow_parameters_built_in_code_are_validated_too() -> None:
+    from fingerflow import FlowParams
+
+    for kwargs, message in (
+        ({"a1": 2.0, "a3": 3.0}, "gain: need a1 >= a3 > 0"),
+        ({"sigma1": 0.0}, "sigma1: must be finite and > 0"),
+        ({"barrier": -1.0}, "barrier: must be finite and >= 0"),
+        ({"eta_form": "smooth"}, "eta_form: must be one of"),
+        ({"s1_continuity": "spline"}, "s1_continuity: must be one of"),
+    ):
+        with pytest.raises(ValueError, match=message):
+            FlowParams(**kwargs)
