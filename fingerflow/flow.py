@@ -44,15 +44,13 @@ Inside the extended hull (``Γ < 1``) the reference is zero: the object is taken
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from enum import IntEnum
-from typing import TypeVar
 
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow.hull import HandHull, MeridianPoints
+from fingerflow.hull import HandHull, MeridianPoints, rows_of
 from fingerflow.profile import Feature, Nearest, Profile, cone_direction, virtual_ellipse_normal
 from fingerflow.transition import ETA_FORMS, transition
 
@@ -133,19 +131,6 @@ def _barrier_weight(gamma: FloatArray, slope: FloatArray, width: float) -> Float
     return result
 
 
-_T = TypeVar("_T")
-
-
-def _rows(value: _T, rows: np.ndarray) -> _T:
-    """Some rows of a dataclass of per-point arrays (nested dataclasses dropped)."""
-    fields = {f.name: getattr(value, f.name) for f in dataclasses.fields(value)}  # type: ignore[arg-type]
-    taken = {
-        k: (v[rows] if isinstance(v, np.ndarray) else None if dataclasses.is_dataclass(v) else v)
-        for k, v in fields.items()
-    }
-    return type(value)(**taken)
-
-
 def semi_tangent_flow(hull: HandHull, points: FloatArray, p: FlowParams) -> FlowField:
     """``f_t(x)`` of Eq. (18) at the rows of ``points`` (N, 3) [m], for a posed ``hull``."""
     n = len(points)
@@ -224,7 +209,7 @@ def _dorsal(
     p: FlowParams,
 ) -> Law:
     """Eq. (9)-(13) on the static plane ``x1 x3``, with the hull's 3-D normal off the plane."""
-    n3 = hull.surface_normal(mer, near)
+    n3 = hull.surface_normal(mer, prof, near)
     n3x, n3y, n3z = n3[:, 0], n3[:, 1], n3[:, 2]
     ns = np.hypot(n3x, n3z)
     flat = ns < 1e-12
@@ -250,7 +235,7 @@ def _dorsal(
     weight_b = _barrier_weight(near.second.gamma, near.second.slope, p.barrier)
     rows = np.flatnonzero(weight_b > 0.0)
     if rows.size:
-        m3 = hull.surface_normal(_rows(mer, rows), _rows(near.second, rows))
+        m3 = hull.surface_normal(rows_of(mer, rows), rows_of(prof, rows), rows_of(near.second, rows))
         mx, my, mz = m3[:, 0], m3[:, 1], m3[:, 2]
         ax, ay, az = n3x[rows], n3y[rows], n3z[rows]
         b1, b2, b3 = v1[rows], v2[rows], v3[rows]

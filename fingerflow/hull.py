@@ -9,7 +9,9 @@ given in the hand frame ``{H}`` [m].
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 
@@ -27,6 +29,18 @@ from fingerflow.profile import (
     knot_joints,
     nearest,
 )
+
+_T = TypeVar("_T")
+
+
+def rows_of(value: _T, rows: np.ndarray) -> _T:
+    """Some rows of a dataclass of per-point arrays (nested dataclasses dropped)."""
+    fields = {f.name: getattr(value, f.name) for f in dataclasses.fields(value)}  # type: ignore[arg-type]
+    taken = {
+        k: (v[rows] if isinstance(v, np.ndarray) else None if dataclasses.is_dataclass(v) else v)
+        for k, v in fields.items()
+    }
+    return type(value)(**taken)
 
 
 @dataclass(frozen=True)
@@ -95,10 +109,10 @@ class HandHull:
     def normal(self, points: FloatArray) -> FloatArray:
         """Outward unit normal (N, 3) in ``{H}``: ``∇Γ/|∇Γ|`` of the nearest primitive."""
         pts = as_array("points", points, (None, 3))
-        mer, _, near = self.nearest(pts)
-        return self.surface_normal(mer, near)
+        mer, prof, near = self.nearest(pts)
+        return self.surface_normal(mer, prof, near)
 
-    def surface_normal(self, mer: MeridianPoints, near: Nearest) -> FloatArray:
+    def surface_normal(self, mer: MeridianPoints, prof: Profile, near: Nearest) -> FloatArray:
         """``∇Γ/|∇Γ|`` (N, 3) in 3-D: the planar gradient plus its azimuthal part.
 
         ``∇Γ = ∂Γ/∂ρ ê_ρ + (1/ρ) ∂Γ/∂α ê_α + ∂Γ/∂x3 ê_3``; the profile changes with ``α``
@@ -109,12 +123,12 @@ class HandHull:
         azimuthal = np.zeros_like(mer.rho)
         rows = np.flatnonzero(near.feature > Feature.JOINT_0)
         if rows.size:
-            alpha, rho, x3 = mer.alpha[rows], mer.rho[rows], mer.x3[rows]
-            table = interpolate(alpha, self._knot_alpha, self._knot_table)
-            slope = interpolate_slope(alpha, self._knot_alpha, self._knot_table)
-            prof = build_profile(self.params, self.m, table[:, :3], table[:, 3:])
-            gamma_slope = alpha_slope(prof, slope[:, :3], slope[:, 3:], self.m, rho, x3, near.feature[rows])
-            azimuthal[rows] = gamma_slope / np.maximum(rho, 1e-9)
+            slope = interpolate_slope(mer.alpha[rows], self._knot_alpha, self._knot_table)
+            posed = rows_of(prof, rows)
+            gamma_slope = alpha_slope(
+                posed, slope[:, :3], slope[:, 3:], self.m, mer.rho[rows], mer.x3[rows], near.feature[rows]
+            )
+            azimuthal[rows] = gamma_slope / np.maximum(mer.rho[rows], 1e-9)
         ca, sa = np.cos(mer.alpha), np.sin(mer.alpha)
         radial = near.slope * near.nx
         gx = radial * ca - azimuthal * sa

@@ -85,7 +85,7 @@ def reach(
 
 def random_rotation(rng: np.random.Generator) -> FloatArray:
     """A rotation drawn uniformly on SO(3) (from a uniform unit quaternion)."""
-    w, x, y, z = rng.normal(size=4) / 1.0
+    w, x, y, z = rng.normal(size=4)
     n = np.sqrt(w * w + x * x + y * y + z * z)
     w, x, y, z = w / n, x / n, y / n, z / n
     return np.array(

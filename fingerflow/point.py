@@ -49,16 +49,20 @@ class PointHull:
         self._r = params.palm_radius
         self._h = params.palm_height
 
-    def profile(self, alpha: float) -> Profile:
-        """Joints ``p_0..p_2``, link directions, slab lengths and the tip ellipse at ``alpha``."""
+    def _interval(self, alpha: float) -> tuple[int, int, float, float]:
+        """``(k, k + 1 mod K, t, α_{k+1} - α_k)``, as :func:`fingerflow.profile._interval`."""
         ext = self._ext
         a = alpha % TWO_PI
         if a < ext[0]:
             a += TWO_PI
         k = min(max(bisect_right(ext, a) - 1, 0), len(self._q) - 1)
-        t = (a - ext[k]) / (ext[k + 1] - ext[k])
+        span = ext[k + 1] - ext[k]
+        return k, (k + 1) % len(self._q), (a - ext[k]) / span, span
+
+    def profile(self, alpha: float) -> Profile:
+        """Joints ``p_0..p_2``, link directions, slab lengths and the tip ellipse at ``alpha``."""
+        k, n, t, _ = self._interval(alpha)
         h = t * t * (3.0 - 2.0 * t)
-        n = (k + 1) % len(self._q)
         qk, qn, lk, ln = self._q[k], self._q[n], self._l[k], self._l[n]
         q1 = qk[0] + (qn[0] - qk[0]) * h
         q2 = qk[1] + (qn[1] - qk[1]) * h
@@ -169,15 +173,8 @@ class PointHull:
 
     def alpha_slope(self, alpha: float, prof: Profile, zx: float, zy: float, feature: int) -> float:
         """As :func:`fingerflow.profile.alpha_slope` (``prof`` posed at ``alpha``)."""
-        ext = self._ext
-        a = alpha % TWO_PI
-        if a < ext[0]:
-            a += TWO_PI
-        k = min(max(bisect_right(ext, a) - 1, 0), len(self._q) - 1)
-        span = ext[k + 1] - ext[k]
-        t = (a - ext[k]) / span
+        k, n, t, span = self._interval(alpha)
         rate = 6.0 * t * (1.0 - t) / span
-        n = (k + 1) % len(self._q)
         qk, qn, lk, ln = self._q[k], self._q[n], self._l[k], self._l[n]
         dt1 = (qn[0] - qk[0]) * rate
         dt2 = dt1 + (qn[1] - qk[1]) * rate

@@ -60,6 +60,16 @@ def knot_joints(params: HullParams, q_fingers: FloatArray) -> FloatArray:
     return bounded
 
 
+def _interval(alpha: FloatArray, knot_alpha: FloatArray) -> tuple[np.ndarray, np.ndarray, FloatArray, FloatArray]:
+    """Knot interval of each angle: ``(k, k + 1 mod K, t, α_{k+1} - α_k)``, the last one wrapping."""
+    a = np.mod(alpha, TWO_PI)
+    a = np.where(a < knot_alpha[0], a + TWO_PI, a)
+    ext = np.append(knot_alpha, knot_alpha[0] + TWO_PI)
+    k = np.clip(np.searchsorted(ext, a, side="right") - 1, 0, len(knot_alpha) - 1)
+    span = ext[k + 1] - ext[k]
+    return k, (k + 1) % len(knot_alpha), (a - ext[k]) / span, span
+
+
 def interpolate(alpha: FloatArray, knot_alpha: FloatArray, knot_values: FloatArray) -> FloatArray:
     """Cubic Hermite interpolation in ``α`` with zero end slopes, Eq. (A.8)-(A.9) per NOTES.
 
@@ -67,13 +77,8 @@ def interpolate(alpha: FloatArray, knot_alpha: FloatArray, knot_values: FloatArr
     interval wraps to ``α_0 + 2π``. Args: ``alpha`` (N,) [rad], ``knot_alpha`` (K,),
     ``knot_values`` (K, C). Returns (N, C).
     """
-    a = np.mod(alpha, TWO_PI)
-    a = np.where(a < knot_alpha[0], a + TWO_PI, a)
-    ext = np.append(knot_alpha, knot_alpha[0] + TWO_PI)
-    k = np.clip(np.searchsorted(ext, a, side="right") - 1, 0, len(knot_alpha) - 1)
-    t = (a - ext[k]) / (ext[k + 1] - ext[k])
+    k, nxt, t, _ = _interval(alpha, knot_alpha)
     h = (t * t * (3.0 - 2.0 * t))[:, None]
-    nxt = (k + 1) % len(knot_alpha)
     result: FloatArray = np.asarray(knot_values[k] + (knot_values[nxt] - knot_values[k]) * h, dtype=np.float64)
     return result
 
@@ -370,32 +375,6 @@ def virtual_ellipse_normal(
     return gx / norm, gy / norm, region
 
 
-def primitive_gamma(profile: Profile, zx: FloatArray, zy: FloatArray, feature: np.ndarray) -> FloatArray:
-    """``Γ_i(z)`` of one given primitive per row (Eq. (B.15)), its validity window ignored.
-
-    Used to differentiate ``Γ`` along a smooth family of profiles (in ``α``) without
-    switching primitive inside the difference.
-    """
-    inv_w2 = 1.0 / (profile.half_width * profile.half_width)
-    d = profile.palm_height - zy
-    result = d * d * inv_w2
-    for j in range(3):
-        rx = zx - profile.px[:, j]
-        ry = zy - profile.py[:, j]
-        disc = (rx * rx + ry * ry) * inv_w2
-        d = rx * profile.uy[:, j] - ry * profile.ux[:, j]
-        result = np.where(feature == 2 * j + 1, disc, result)
-        result = np.where(feature == 2 * j + 2, d * d * inv_w2, result)
-    lx, ly = profile.ux[:, 2], profile.uy[:, 2]
-    rx = zx - profile.tip_x
-    ry = zy - profile.tip_y
-    s = rx * lx + ry * ly
-    h = rx * ly - ry * lx
-    tip = s * s / (profile.tip_a * profile.tip_a) + h * h * inv_w2
-    out: FloatArray = np.where(feature == 7, tip, result)
-    return out
-
-
 def tangent_point(profile: Profile, z_star: float) -> tuple[FloatArray, FloatArray, np.ndarray]:
     """The point ``p_t`` where ``s_1`` touches the hull (App. B.2, Eq. (B.11)), per row.
 
@@ -435,13 +414,7 @@ def tangent_point(profile: Profile, z_star: float) -> tuple[FloatArray, FloatArr
 
 def interpolate_slope(alpha: FloatArray, knot_alpha: FloatArray, knot_values: FloatArray) -> FloatArray:
     """``dv/dα`` [per rad] of :func:`interpolate`: ``(v_{k+1} - v_k) 6t(1 - t) / (α_{k+1} - α_k)``."""
-    a = np.mod(alpha, TWO_PI)
-    a = np.where(a < knot_alpha[0], a + TWO_PI, a)
-    ext = np.append(knot_alpha, knot_alpha[0] + TWO_PI)
-    k = np.clip(np.searchsorted(ext, a, side="right") - 1, 0, len(knot_alpha) - 1)
-    span = ext[k + 1] - ext[k]
-    t = (a - ext[k]) / span
-    nxt = (k + 1) % len(knot_alpha)
+    k, nxt, t, span = _interval(alpha, knot_alpha)
     result: FloatArray = (knot_values[nxt] - knot_values[k]) * (6.0 * t * (1.0 - t) / span)[:, None]
     return result
 

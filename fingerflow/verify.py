@@ -17,6 +17,7 @@ from fingerflow._checks import FloatArray
 from fingerflow.controller import FingerFlow
 from fingerflow.flow import semi_tangent_flow
 from fingerflow.hull import HandHull
+from fingerflow.profile import cone_direction
 
 PENETRATION_MARGIN = 1e-3
 
@@ -200,8 +201,6 @@ def seam_jumps(
     the first-order distance ``(Γ - 1)/|∇Γ|``), are left out: at the tangent point ``p_t``
     tangency and continuity across ``s_1`` cannot both hold, and the skin keeps tangency.
     """
-    from fingerflow.profile import cone_direction
-
     hull = ff.hull(q_fingers)
     w = hull.half_width
     z_star = ff.params.flow.attractor_height

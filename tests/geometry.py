@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from fingerflow.hull import HandHull
+from fingerflow.profile import Profile
 
 
 def boundary_points(hull: HandHull, count: int, rng: np.random.Generator) -> np.ndarray:
@@ -46,3 +47,26 @@ def boundary_points(hull: HandHull, count: int, rng: np.random.Generator) -> np.
     pts = np.stack([z1 * np.cos(alpha), z1 * np.sin(alpha), z2], axis=1)
     result: np.ndarray = pts[ok]
     return result
+
+
+def primitive_gamma(profile: Profile, zx: np.ndarray, zy: np.ndarray, feature: np.ndarray) -> np.ndarray:
+    """``Γ_i(z)`` of one given primitive per row (Eq. (B.15)), its validity window ignored:
+    the oracle for the finite differences that check :func:`fingerflow.profile.alpha_slope`."""
+    inv_w2 = 1.0 / (profile.half_width * profile.half_width)
+    d = profile.palm_height - zy
+    result = d * d * inv_w2
+    for j in range(3):
+        rx = zx - profile.px[:, j]
+        ry = zy - profile.py[:, j]
+        disc = (rx * rx + ry * ry) * inv_w2
+        d = rx * profile.uy[:, j] - ry * profile.ux[:, j]
+        result = np.where(feature == 2 * j + 1, disc, result)
+        result = np.where(feature == 2 * j + 2, d * d * inv_w2, result)
+    lx, ly = profile.ux[:, 2], profile.uy[:, 2]
+    rx = zx - profile.tip_x
+    ry = zy - profile.tip_y
+    s = rx * lx + ry * ly
+    h = rx * ly - ry * lx
+    tip = s * s / (profile.tip_a * profile.tip_a) + h * h * inv_w2
+    out: np.ndarray = np.where(feature == 7, tip, result)
+    return out

@@ -123,7 +123,8 @@ def test_tangent_point_is_on_the_boundary_and_on_s1(ff: FingerFlow, rng: np.rand
 
 
 def test_alpha_slope_matches_finite_differences(ff: FingerFlow, rng: np.random.Generator) -> None:
-    from fingerflow.profile import alpha_slope, interpolate_slope, primitive_gamma
+    from fingerflow.profile import alpha_slope, interpolate_slope
+    from tests.geometry import primitive_gamma
 
     q = ff.params.hand_cage + 0.5 * rng.random(20) * (ff.params.power_grasp - ff.params.hand_cage)
     hull = ff.hull(q)
