@@ -29,7 +29,7 @@ def as_array(name: str, value: Any, shape: tuple[int | None, ...]) -> FloatArray
     if array.ndim != len(shape) or any(
         want is not None and got != want for got, want in zip(array.shape, shape, strict=True)
     ):
-        expected = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ")"
+        expected = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
         raise ValueError(f"{name} must have shape {expected}, got shape {array.shape}")
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must be finite, got {_describe(value)}")

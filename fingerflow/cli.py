@@ -7,6 +7,7 @@ import argparse
 import json
 import sys
 from collections.abc import Callable, Sequence
+from importlib.metadata import entry_points
 from typing import Any
 
 import numpy as np
@@ -91,16 +92,34 @@ def cmd_reach(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
+def add_command(parent: Any, name: str, help_text: str, func: Command, params: bool = True) -> argparse.ArgumentParser:
+    """Add a subcommand that prints figures: it gets ``--json`` (and ``--params``)."""
+    p: argparse.ArgumentParser = parent.add_parser(name, help=help_text, description=help_text)
+    p.add_argument("--json", action="store_true", help="end with one JSON line of the figures")
+    if params:
+        p.add_argument("--params", help="Finger Flow parameter YAML (default: the paper's)")
+    p.set_defaults(func=func)
+    return p
+
+
+def _plugins(sub: Any) -> None:
+    """Commands of the stack's other packages, registered under the entry-point group
+    ``fingerflow.commands`` (so the method itself imports none of them)."""
+    for entry in entry_points(group="fingerflow.commands"):
+        try:
+            register = entry.load()
+        except ImportError as error:  # that package's dependencies are not installed
+            sub.add_parser(entry.name, help=f"unavailable: {error}")
+            continue
+        register(sub)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="fingerflow", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
 
     def add(name: str, help_text: str, func: Command, parent: Any = sub) -> argparse.ArgumentParser:
-        p: argparse.ArgumentParser = parent.add_parser(name, help=help_text, description=help_text)
-        p.add_argument("--json", action="store_true", help="end with one JSON line of the figures")
-        p.add_argument("--params", help="Finger Flow parameter YAML (default: the paper's)")
-        p.set_defaults(func=func)
-        return p
+        return add_command(parent, name, help_text, func)
 
     bench = sub.add_parser("bench", help="timing benchmarks").add_subparsers(dest="bench", required=True)
     p = add("step", "time ff.step, ff.object_flow and the batch flow", cmd_bench_step, bench)
@@ -120,11 +139,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--duration", type=float, default=5.0)
     p.add_argument("--finger-lag", type=float, default=0.05, help="finger time constant [s]")
     p.add_argument("--cage", action="store_true", help="hold the fingers in the hand cage")
+    _plugins(sub)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if not hasattr(args, "func"):
+        print(f"fingerflow: error: command {args.command!r} is unavailable (see fingerflow --help)", file=sys.stderr)
+        return 2
     try:
         figures = args.func(args)
     except (ConfigError, ValueError) as error:

@@ -30,12 +30,15 @@ class Knot:
         joints: indices into the finger-joint vector of the three flexion joints that feed
             ``q̂_1..3`` at this knot, or ``None`` to hold them at ``q_min``.
         lengths: segment lengths ``l̂_1..3`` [m] (Table A.7).
+        offsets: added to the joints [rad] before bounding (ours; zero in the paper), for
+            hands whose joint zero does not lie along the palm, like the Allegro thumb.
     """
 
     name: str
     alpha: float
     joints: tuple[int, int, int] | None
     lengths: tuple[float, float, float]
+    offsets: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -141,8 +144,17 @@ def _knot(data: Any, where: str, n_joints: int) -> Knot:
     lengths = check_vector(fields.where("lengths"), fields.raw("lengths"), 3)
     for i, v in enumerate(lengths):
         check_number(f"{fields.where('lengths')}[{i}]", v, 0.0, True)
+    offsets = fields.vector("offsets", 3, [0.0, 0.0, 0.0])
+    if joints is None and np.any(offsets != 0.0):
+        raise ConfigError(f"{fields.where('offsets')}: a knot without joints takes no offsets, got {list(offsets)}")
     fields.done()
-    return Knot(name=name, alpha=float(alpha), joints=joints, lengths=(lengths[0], lengths[1], lengths[2]))
+    return Knot(
+        name=name,
+        alpha=float(alpha),
+        joints=joints,
+        lengths=(lengths[0], lengths[1], lengths[2]),
+        offsets=(float(offsets[0]), float(offsets[1]), float(offsets[2])),
+    )
 
 
 def validate(params: HullParams) -> None:

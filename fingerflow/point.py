@@ -34,7 +34,8 @@ class PointHull:
                 self._q.append((lo, lo, lo))
             else:
                 i, j, n = k.joints
-                a, b, c = q_fingers[i], q_fingers[j], q_fingers[n]
+                u, v, w = k.offsets
+                a, b, c = q_fingers[i] + u, q_fingers[j] + v, q_fingers[n] + w
                 self._q.append(
                     (
                         lo if a < lo else hi if a > hi else a,

@@ -51,11 +51,12 @@ class Feature(IntEnum):
 
 
 def knot_joints(params: HullParams, q_fingers: FloatArray) -> FloatArray:
-    """Estimated joints at each knot, ``q̂^k`` (K, 3), bounded to ``[q_min, q_max]`` (App. A.2)."""
+    """Estimated joints at each knot, ``q̂^k = q[joints] + offsets`` (K, 3), bounded to
+    ``[q_min, q_max]`` (App. A.2; the offsets are ours, zero for the paper's hand)."""
     values = np.full((len(params.knots), 3), params.joint_min)
     for k, knot in enumerate(params.knots):
         if knot.joints is not None:
-            values[k] = q_fingers[list(knot.joints)]
+            values[k] = q_fingers[list(knot.joints)] + np.asarray(knot.offsets)
     bounded: FloatArray = np.clip(values, params.joint_min, params.joint_max)
     return bounded
 

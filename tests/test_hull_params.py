@@ -47,6 +47,8 @@ def _base() -> dict:  # type: ignore[type-arg]
         (lambda d: d["palm"].update(radius="big"), "hull.palm.radius: must be a number, got 'big'"),
         (lambda d: d.update(joint_max=0.05), "hull.joint_max: must be >= joint_min"),
         (lambda d: d.update(knots=[]), "hull.knots: must be a list of at least 2 knots"),
+        (lambda d: d["knots"][3].update(offsets=[0.1, 0, 0]), r"hull.knots\[3\].offsets: a knot without joints"),
+        (lambda d: d["knots"][0].update(offsets=[0.1]), r"hull.knots\[0\].offsets: must have 3 entries"),
     ],
 )
 def test_malformed_hull_names_the_field(tmp_path: Path, edit, message: str) -> None:  # type: ignore[no-untyped-def]
@@ -70,3 +72,20 @@ def test_with_changes_validates_again() -> None:
     assert p.with_changes(thickness=0.04).thickness == 0.04
     with pytest.raises(ConfigError, match=r"hull\.thickness"):
         p.with_changes(thickness=0.0)
+
+
+def test_knot_offsets_shift_the_estimated_joints(tmp_path: Path) -> None:
+    """q̂ = q[joints] + offsets, then bounded (for hands whose joint zero is not along the palm)."""
+    from fingerflow.point import PointHull
+    from fingerflow.profile import knot_joints
+
+    data = _base()
+    data["knots"][5]["offsets"] = [0.3, -0.05, 0.0]  # the thumb
+    shifted = HullParams.from_yaml(_write(tmp_path, data))
+    plain = HullParams.default()
+    q = np.full(20, 0.4)
+    diff = knot_joints(shifted, q) - knot_joints(plain, q)
+    assert np.allclose(diff[5], [0.3, -0.05, 0.0]) and np.all(diff[[0, 1, 2, 3, 4, 6, 7]] == 0.0)
+    # the float path of the one-point step applies them too
+    point = PointHull(shifted, q.tolist(), 0.025)
+    assert point._q[5] == pytest.approx((0.7, 0.35, 0.4))
