@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Set-up and entry points for a fresh machine with only python3.
 
-    python3 dev.py run    # create .venv, install fingerflow, run the main job (headless)
-    python3 dev.py test   # create .venv, install fingerflow[dev], run ruff, mypy and pytest
+    python3 dev.py run    # create .venv, install fingerflow[sim], run the main job (headless)
+    python3 dev.py test   # create .venv, install fingerflow[sim,dev], run ruff, mypy and pytest
 
 Extra arguments after the command go to the main job or to pytest.
 """
@@ -10,6 +10,7 @@ Extra arguments after the command go to the main job or to pytest.
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import venv
@@ -19,6 +20,8 @@ ROOT = Path(__file__).resolve().parent
 VENV = ROOT / ".venv"
 BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
 MAIN_JOB = ["fingerflow", "reach"]
+# Top-level folders that install as `fingerflow.<name>` (see pyproject.toml).
+STACK = ("robots", "controllers", "scenarios", "viz")
 
 
 def sh(*args: str) -> None:
@@ -38,6 +41,19 @@ def ensure_venv(extras: str) -> None:
         stamp.touch()
 
 
+def typecheck_tree() -> None:
+    """Lay the sources out as installed (``fingerflow/robots`` ...) in ``.typecheck`` for mypy."""
+    tree = ROOT / ".typecheck" / "fingerflow"
+    if tree.parent.exists():
+        shutil.rmtree(tree.parent)
+    tree.mkdir(parents=True)
+    for entry in (ROOT / "fingerflow").iterdir():
+        if entry.name != "__pycache__":
+            (tree / entry.name).symlink_to(entry)
+    for name in STACK:
+        (tree / name).symlink_to(ROOT / name)
+
+
 def main(argv: list[str]) -> int:
     if not argv or argv[0] not in ("run", "test"):
         print(__doc__)
@@ -45,12 +61,13 @@ def main(argv: list[str]) -> int:
     command, rest = argv[0], argv[1:]
     try:
         if command == "run":
-            ensure_venv("")
+            ensure_venv("sim")
             sh(str(BIN / MAIN_JOB[0]), *MAIN_JOB[1:], *rest)
         else:
-            ensure_venv("dev")
+            ensure_venv("sim,dev")
             sh(str(BIN / "ruff"), "check", ".")
             sh(str(BIN / "ruff"), "format", "--check", ".")
+            typecheck_tree()
             sh(str(BIN / "mypy"))
             sh(str(BIN / "python"), "-m", "pytest", *rest)
     except subprocess.CalledProcessError as error:

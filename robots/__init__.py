@@ -1,5 +1,7 @@
 """Robot models for Finger Flow (installed as ``fingerflow.robots``).
 
-Planned (issue "Robot models"): the neoDavid URDF for Pinocchio, MuJoCo and meshcat, and a
-second public robot. Nothing here yet; the core method lives in ``fingerflow``.
+Each robot is a folder here with a URDF (the one source of its Pinocchio model, its MuJoCo
+plant and its drawing), a ``robot.yaml`` and Finger Flow parameters with a hull fitted to
+its hand: ``neodavid`` (built from the paper's data) and ``allegro_xarm7`` (public models).
+Start from :func:`fingerflow.robots.spec.load_spec`.
 """

@@ -1,0 +1,136 @@
+"""``fingerflow robot check``: one model, three loaders, and the hull's coverage of the hand.
+
+* Kinematics: for random configurations within the joint limits, Pinocchio, MuJoCo and
+  yourdfpy must agree on the world pose of ``{H}``, ``{C}`` and every fingertip.
+* Limits: MuJoCo's joint ranges and force limits equal Pinocchio's (both from the URDF).
+* Coverage (``robots.coverage``) at the hand cage, at the power grasp and at configurations
+  in between.
+"""
+
+from __future__ import annotations
+
+import logging
+import warnings
+from typing import Any
+
+import mujoco
+import numpy as np
+import yourdfpy
+from fingerflow.robots.coverage import coverage
+from fingerflow.robots.mujoco_model import build_model
+from fingerflow.robots.pinocchio_model import PinocchioRobot
+from fingerflow.robots.spec import RobotSpec
+
+from fingerflow._checks import FloatArray
+
+
+def rotation_angle(a: FloatArray, b: FloatArray) -> float:
+    """Angle [rad] of the rotation between two rotation matrices."""
+    m = a.T @ b
+    sine = 0.5 * np.linalg.norm([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
+    return float(np.arctan2(sine, (np.trace(m) - 1.0) / 2.0))
+
+
+def random_configurations(robot: PinocchioRobot, n: int, rng: np.random.Generator) -> FloatArray:
+    """``n`` full configurations uniform within the joint limits (n, n_full)."""
+    lim = robot.limits()
+    return rng.uniform(lim.lower, lim.upper, (n, robot.nq_full))
+
+
+class YourdfpyLoad:
+    """The URDF loaded by yourdfpy, with every warning it logged or raised."""
+
+    def __init__(self, spec: RobotSpec) -> None:
+        records: list[str] = []
+
+        class _Collect(logging.Handler):
+            def emit(self, record: logging.LogRecord) -> None:
+                if record.levelno >= logging.WARNING:
+                    records.append(record.getMessage())
+
+        handler = _Collect()
+        logger = logging.getLogger("yourdfpy")
+        logger.addHandler(handler)
+        try:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                self.urdf = yourdfpy.URDF.load(
+                    str(spec.urdf), load_meshes=False, build_scene_graph=True, mesh_dir=str(spec.urdf.parent)
+                )
+        finally:
+            logger.removeHandler(handler)
+        self.warnings = records + [str(w.message) for w in caught]
+        self.spec = spec
+
+    def frame_pose(self, q_full: FloatArray, frame: str) -> FloatArray:
+        cfg = dict(zip(self.spec.full_joints, q_full, strict=True))
+        self.urdf.update_cfg(cfg)
+        out: FloatArray = self.urdf.get_transform(self.spec.frames[frame], self.urdf.base_link)
+        return out
+
+
+def kinematics(spec: RobotSpec, n: int, rng: np.random.Generator) -> dict[str, Any]:
+    """Largest disagreement of MuJoCo and yourdfpy with Pinocchio over ``n`` configurations."""
+    pin_robot = PinocchioRobot(spec)
+    model, index = build_model(spec)
+    data = mujoco.MjData(model)
+    urdf = YourdfpyLoad(spec)
+    errors = {"mujoco_m": 0.0, "mujoco_rad": 0.0, "yourdfpy_m": 0.0, "yourdfpy_rad": 0.0}
+    for q in random_configurations(pin_robot, n, rng):
+        pin_robot.forward(q)
+        data.qpos[index.qpos] = q
+        mujoco.mj_kinematics(model, data)
+        for frame, body in index.frames.items():
+            ref = pin_robot.pose(frame)
+            rot_mj = data.xmat[body].reshape(3, 3)
+            errors["mujoco_m"] = max(errors["mujoco_m"], float(np.linalg.norm(data.xpos[body] - ref[:3, 3])))
+            errors["mujoco_rad"] = max(errors["mujoco_rad"], rotation_angle(rot_mj, ref[:3, :3]))
+        for frame in index.frames:
+            ref = pin_robot.pose(frame)
+            other = urdf.frame_pose(q, frame)
+            errors["yourdfpy_m"] = max(errors["yourdfpy_m"], float(np.linalg.norm(other[:3, 3] - ref[:3, 3])))
+            errors["yourdfpy_rad"] = max(errors["yourdfpy_rad"], rotation_angle(other[:3, :3], ref[:3, :3]))
+    ids = [model.joint(name).id for name in spec.full_joints]
+    lim = pin_robot.limits()
+    range_error = float(np.max(np.abs(model.jnt_range[ids] - np.column_stack([lim.lower, lim.upper]))))
+    effort_error = float(np.max(np.abs(model.jnt_actfrcrange[ids, 1] - lim.effort)))
+    return {
+        "configurations": n,
+        "fk_max_error_m": max(errors["mujoco_m"], errors["yourdfpy_m"]),
+        "fk_max_error_rad": max(errors["mujoco_rad"], errors["yourdfpy_rad"]),
+        "mujoco_max_error_m": errors["mujoco_m"],
+        "mujoco_max_error_rad": errors["mujoco_rad"],
+        "yourdfpy_max_error_m": errors["yourdfpy_m"],
+        "yourdfpy_max_error_rad": errors["yourdfpy_rad"],
+        "limits_max_error": range_error,
+        "effort_max_error": effort_error,
+        "yourdfpy_warnings": len(urdf.warnings),
+    }
+
+
+def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) -> dict[str, Any]:
+    """Coverage and void at the hand cage, the power grasp and ``between`` configurations
+    spaced evenly between them (the arm at home)."""
+    robot = PinocchioRobot(spec)
+    cage, power = spec.finger_configuration("hand_cage"), spec.finger_configuration("power_grasp")
+    n_arm = len(spec.arm_joints)
+
+    def at(fingers: FloatArray) -> FloatArray:
+        q = spec.home()
+        q[n_arm:] = fingers
+        return q
+
+    c_cage = coverage(robot, at(cage), rng)
+    c_power = coverage(robot, at(power), rng)
+    mids = [coverage(robot, at(cage + (power - cage) * s), rng) for s in np.linspace(0, 1, between + 2)[1:-1]]
+    return {
+        "coverage_cage": c_cage.coverage,
+        "void_cage": c_cage.void,
+        "coverage_power": c_power.coverage,
+        "void_power": c_power.void,
+        "coverage_between_min": min(c.coverage for c in mids),
+        "coverage_between_median": float(np.median([c.coverage for c in mids])),
+        "void_between_median": float(np.median([c.void for c in mids])),
+        "worst_outside_cage_m": c_cage.worst_outside_m,
+        "surface_points": c_cage.points,
+    }

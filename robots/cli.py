@@ -1,0 +1,53 @@
+"""``fingerflow robot ...``: check, benchmark and list the robot models (an entry point of
+the ``fingerflow.commands`` group, so the core CLI never imports this package)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+from fingerflow.robots.spec import available, load_spec
+
+from fingerflow.cli import add_command
+
+
+def cmd_check(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.robots.check import hull_coverage, kinematics
+
+    spec = load_spec(args.name)
+    rng = np.random.default_rng(args.seed)
+    figures: dict[str, Any] = {"robot": spec.name}
+    figures.update(kinematics(spec, args.configurations, rng))
+    figures.update(hull_coverage(spec, rng, between=args.between))
+    return figures
+
+
+def cmd_bench(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.robots.bench import bench_robot
+
+    return bench_robot(load_spec(args.name), steps=args.steps, calls=args.calls, repeats=args.repeats)
+
+
+def cmd_list(args: argparse.Namespace) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for name in available():
+        spec = load_spec(name)
+        out[name] = f"{len(spec.arm_active)} active arm joints, {len(spec.finger_joints)} finger joints"
+    return out
+
+
+def register(sub: Any) -> None:
+    robot = sub.add_parser("robot", help="robot models: check, bench, list")
+    group = robot.add_subparsers(dest="robot_command", required=True)
+    p = add_command(group, "check", "kinematics of the three loaders and the hull's coverage", cmd_check, params=False)
+    p.add_argument("name", help=f"robot name ({', '.join(available())}) or path of a robot.yaml")
+    p.add_argument("--configurations", type=int, default=1000, help="random configurations for the kinematics")
+    p.add_argument("--between", type=int, default=10, help="finger configurations between cage and power grasp")
+    p.add_argument("--seed", type=int, default=None)
+    p = add_command(group, "bench", "mj_step with table and bottle; Pinocchio FK + Jacobian", cmd_bench, params=False)
+    p.add_argument("name", help="robot name or path of a robot.yaml")
+    p.add_argument("--steps", type=int, default=2000)
+    p.add_argument("--calls", type=int, default=2000)
+    p.add_argument("--repeats", type=int, default=5)
+    add_command(group, "list", "the robots under robots/", cmd_list, params=False)

@@ -1,0 +1,179 @@
+"""How well a hull covers its hand: surface coverage and the hull's void (App. A's design goal).
+
+The hand's collision geometry (the palm link and its subtree, as Pinocchio loads it from the
+URDF) is posed by forward kinematics and expressed in ``{H}``. Then
+
+* **coverage** = the share of points sampled uniformly (by area) on the hand's outer
+  surface that lie in the non-inflated hull (``Γ ≤ 1``, with ``r_o = 0``). Points of one
+  primitive's surface that lie inside another primitive are not on the outer surface and
+  are not sampled;
+* **void** = the share of the hull's volume that no primitive of the hand fills (Monte
+  Carlo over a box around the hull).
+
+The paper designs its hull to cover the hand while keeping the void small (Sec. 3.1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+from fingerflow.robots.pinocchio_model import PinocchioRobot
+
+from fingerflow._checks import FloatArray
+from fingerflow.hull import HandHull
+
+# Γ is computed in floating point; a point on the hull's boundary (Γ = 1) is covered.
+GAMMA_TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class Primitive:
+    """A sphere (size = (r,)), cylinder (size = (r, half length), axis z) or box (size =
+    half sides) at ``pose`` (4×4)."""
+
+    kind: str
+    size: tuple[float, ...]
+    pose: FloatArray
+
+    def area(self) -> float:
+        if self.kind == "sphere":
+            return 4 * np.pi * self.size[0] ** 2
+        if self.kind == "cylinder":
+            r, h = self.size
+            return 2 * np.pi * r * (2 * h) + 2 * np.pi * r**2
+        a, b, c = self.size
+        return 8 * (a * b + b * c + c * a)
+
+    def sample(self, n: int, rng: np.random.Generator) -> FloatArray:
+        """``n`` points uniform on the surface, in the frame the pose maps to."""
+        if self.kind == "sphere":
+            v = rng.normal(size=(n, 3))
+            local = self.size[0] * v / np.linalg.norm(v, axis=1, keepdims=True)
+        elif self.kind == "cylinder":
+            r, h = self.size
+            side = rng.random(n) < (2 * h) / (2 * h + r)  # side area : cap area = 2h : r
+            phi = rng.uniform(0, 2 * np.pi, n)
+            rho = np.where(side, r, r * np.sqrt(rng.random(n)))
+            z = np.where(side, rng.uniform(-h, h, n), np.where(rng.random(n) < 0.5, -h, h))
+            local = np.column_stack([rho * np.cos(phi), rho * np.sin(phi), z])
+        else:
+            half = np.asarray(self.size)
+            areas = np.array([half[1] * half[2], half[0] * half[2], half[0] * half[1]])
+            axis = rng.choice(3, size=n, p=areas / areas.sum())
+            local = rng.uniform(-1, 1, (n, 3)) * half
+            sign = np.where(rng.random(n) < 0.5, -1.0, 1.0)
+            local[np.arange(n), axis] = sign * half[axis]
+        out: FloatArray = local @ self.pose[:3, :3].T + self.pose[:3, 3]
+        return out
+
+    def signed_distance(self, points: FloatArray) -> FloatArray:
+        """Signed distance [m] of points to the surface (negative inside)."""
+        local = (points - self.pose[:3, 3]) @ self.pose[:3, :3]
+        if self.kind == "sphere":
+            out: FloatArray = np.linalg.norm(local, axis=1) - self.size[0]
+            return out
+        if self.kind == "cylinder":
+            r, h = self.size
+            d = np.column_stack([np.hypot(local[:, 0], local[:, 1]) - r, np.abs(local[:, 2]) - h])
+        else:
+            d = np.abs(local) - np.asarray(self.size)
+        outside = np.linalg.norm(np.maximum(d, 0.0), axis=1)
+        inside = np.minimum(d.max(axis=1), 0.0)
+        result: FloatArray = outside + inside
+        return result
+
+
+def _primitive(geometry: coal.CollisionGeometry, pose: FloatArray, name: str) -> Primitive:
+    if isinstance(geometry, coal.Sphere):
+        return Primitive("sphere", (float(geometry.radius),), pose)
+    if isinstance(geometry, coal.Cylinder):
+        return Primitive("cylinder", (float(geometry.radius), float(geometry.halfLength)), pose)
+    if isinstance(geometry, coal.Box):
+        return Primitive("box", tuple(float(v) for v in geometry.halfSide), pose)
+    raise ValueError(
+        f"collision geometry {name!r} of the hand is a {type(geometry).__name__}; coverage needs primitives"
+    )
+
+
+def hand_links(robot: PinocchioRobot) -> set[str]:
+    """The palm link and every link below it."""
+    model = robot.full.model
+    palm = robot.frame_id(robot.spec.palm_link)
+    links = set()
+    for i, frame in enumerate(model.frames):
+        j = i
+        while j != 0 and j != palm:
+            j = model.frames[j].parentFrame
+        if j == palm:
+            links.add(frame.name)
+    return links
+
+
+def hand_primitives(robot: PinocchioRobot, q_full: FloatArray) -> list[Primitive]:
+    """The hand's collision primitives at ``q_full``, posed in ``{H}``."""
+    links = hand_links(robot)
+    placements = robot.collision_placements(q_full)
+    world_to_hand = np.linalg.inv(robot.pose("hand"))
+    out = []
+    for geom, (link, pose) in zip(robot.collision.geometryObjects, placements, strict=True):
+        if link in links:
+            out.append(_primitive(geom.geometry, world_to_hand @ pose, geom.name))
+    if not out:
+        raise ValueError(f"robot {robot.spec.name!r}: no collision geometry under link {robot.spec.palm_link!r}")
+    return out
+
+
+def surface_points(primitives: list[Primitive], n: int, rng: np.random.Generator) -> FloatArray:
+    """``n`` points uniform by area on the outer surface of the union of primitives."""
+    areas = np.array([p.area() for p in primitives])
+    chunks: list[FloatArray] = []
+    total, draw = 0, n
+    while total < n:
+        kind = rng.choice(len(primitives), size=draw, p=areas / areas.sum())
+        for i, prim in enumerate(primitives):
+            pts = prim.sample(int((kind == i).sum()), rng)
+            keep = np.ones(len(pts), dtype=bool)
+            for j, other in enumerate(primitives):
+                if j != i:
+                    keep &= other.signed_distance(pts) >= -1e-9
+            chunks.append(pts[keep])
+            total += int(keep.sum())
+    out = np.concatenate(chunks)
+    return out[rng.permutation(len(out))[:n]]
+
+
+@dataclass(frozen=True)
+class Coverage:
+    coverage: float  # share of the hand's surface inside the hull
+    void: float  # share of the hull's volume the hand does not fill
+    points: int  # surface points sampled
+    worst_outside_m: float  # largest distance of an uncovered point outside the hull (first order)
+
+
+def coverage(
+    robot: PinocchioRobot,
+    q_full: FloatArray,
+    rng: np.random.Generator,
+    surface_samples: int = 6000,
+    volume_samples: int = 200_000,
+) -> Coverage:
+    """Coverage and void of the robot's hull (its Finger Flow hull, not inflated) at ``q_full``."""
+    robot.forward(q_full)
+    prims = hand_primitives(robot, q_full)
+    q_fingers = q_full[len(robot.spec.arm_joints) :]
+    hull = HandHull(robot.spec.finger_flow.hull, q_fingers, object_radius=0.0)
+    pts = surface_points(prims, surface_samples, rng)
+    gamma = hull.gamma(pts)
+    inside = gamma <= 1.0 + GAMMA_TOLERANCE
+    worst = float(np.max((np.sqrt(gamma[~inside]) - 1.0) * hull.half_width)) if np.any(~inside) else 0.0
+    vertices, _ = hull.mesh()
+    low, high = vertices.min(axis=0), vertices.max(axis=0)
+    cloud = rng.uniform(low, high, (volume_samples, 3))
+    in_hull = cloud[hull.contains(cloud)]
+    filled = np.zeros(len(in_hull), dtype=bool)
+    for prim in prims:
+        filled |= prim.signed_distance(in_hull) <= 0.0
+    void = float(1.0 - filled.mean()) if len(in_hull) else 1.0
+    return Coverage(coverage=float(inside.mean()), void=void, points=len(pts), worst_outside_m=worst)

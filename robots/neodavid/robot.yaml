@@ -1,0 +1,29 @@
+# neoDavid (DLR), as modelled here: the URDF, its hull, and what the stack needs to know.
+name: neodavid
+urdf: neodavid.urdf
+finger_flow: finger_flow.yaml    # Finger Flow parameters for this hand (the paper's, with hull.yaml)
+frames:
+  hand: hand                     # {H}
+  camera: camera                 # {C}
+  palm: hand                     # the link carrying the palm: it and its subtree are the hand
+  tips: {thumb: thumb_tip, index: index_tip, middle: middle_tip, ring: ring_tip, little: little_tip}
+joints:
+  arm_active: [shoulder_1, shoulder_2, shoulder_3, elbow, forearm]
+  arm_locked: {wrist_1: 0.0, wrist_2: 0.0}   # fixed in the paper (footnote 6) [rad]
+  fingers:                       # per finger [ab/adduction, metacarpal, proximal, distal]
+    thumb:  [thumb_abduction, thumb_mcp, thumb_pip, thumb_dip]
+    index:  [index_abduction, index_mcp, index_pip, index_dip]
+    middle: [middle_abduction, middle_mcp, middle_pip, middle_dip]
+    ring:   [ring_abduction, ring_mcp, ring_pip, ring_dip]
+    little: [little_abduction, little_mcp, little_pip, little_dip]
+home:                            # arm [rad]: hand forward at ~1.15 m, palm facing left
+  arm: [0.3, 0.15, 0.0, 1.4, 0.0]
+  fingers: hand_cage             # hand_cage | power_grasp (from finger_flow), or 20 values
+plant:                           # MuJoCo plant (estimates, see README)
+  timestep: 0.001                # [s]
+  arm_servo: {kp: 3000.0, dampratio: 1.0}     # integrated-velocity servo [N m/rad]
+  finger_servo: {kp: 10.0, dampratio: 1.0}     # position servo [N m/rad], force-limited by effort
+  pads:                          # silicone cover on the palm and every phalanx
+    friction: [1.2, 0.02, 0.001]
+    solref: [0.004, 1.0]
+    solimp: [0.9, 0.95, 0.001, 0.5, 2.0]

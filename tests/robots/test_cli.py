@@ -1,0 +1,31 @@
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from fingerflow.cli import main
+
+
+def test_robot_check_prints_the_figures_as_json(capsys: pytest.CaptureFixture[str]) -> None:
+    assert (
+        main(["robot", "check", "neodavid", "--configurations", "20", "--between", "1", "--seed", "3", "--json"]) == 0
+    )
+    figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    for key in ("coverage_cage", "void_cage", "coverage_power", "fk_max_error_m"):
+        assert isinstance(figures[key], float)
+    assert figures["fk_max_error_m"] < 1e-6
+
+
+def test_robot_bench_and_list(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["robot", "bench", "neodavid", "--steps", "50", "--calls", "20", "--repeats", "1", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert figures["mj_step_us_median"] > 0 and figures["pinocchio_fk_jacobian_us_median"] > 0
+    assert figures["contacts"] >= 1 and figures["bottle_standing"]  # the bottle stands on the table
+    assert main(["robot", "list", "--json"]) == 0
+    assert "allegro_xarm7" in json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+
+
+def test_an_unknown_robot_is_a_clear_error(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["robot", "check", "nao"]) == 2
+    assert "robot 'nao' is unknown" in capsys.readouterr().err

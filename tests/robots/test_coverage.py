@@ -1,0 +1,74 @@
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from fingerflow.robots.check import hull_coverage
+from fingerflow.robots.coverage import Primitive, coverage, surface_points
+from fingerflow.robots.pinocchio_model import PinocchioRobot
+from fingerflow.robots.spec import RobotSpec
+
+
+def _pose(rng: np.random.Generator) -> np.ndarray:
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    pose = np.eye(4)
+    pose[:3, :3] = q * np.sign(np.linalg.det(q))
+    pose[:3, 3] = rng.normal(size=3)
+    return pose
+
+
+@pytest.mark.parametrize(
+    ("kind", "size"), [("sphere", (0.02,)), ("cylinder", (0.01, 0.03)), ("box", (0.01, 0.02, 0.03))]
+)
+def test_samples_lie_on_the_surface_and_fill_it_by_area(
+    kind: str, size: tuple[float, ...], rng: np.random.Generator
+) -> None:
+    prim = Primitive(kind, size, _pose(rng))
+    pts = prim.sample(20000, rng)
+    assert np.max(np.abs(prim.signed_distance(pts))) < 1e-12
+    local = (pts - prim.pose[:3, 3]) @ prim.pose[:3, :3]
+    if kind == "cylinder":  # share on the caps = cap area / total area
+        r, h = size
+        on_caps = np.mean(np.isclose(np.abs(local[:, 2]), h))
+        assert on_caps == pytest.approx(r / (2 * h + r), abs=0.02)
+    if kind == "box":  # share on the two faces normal to z
+        a, b, c = size
+        on_z = np.mean(np.isclose(np.abs(local[:, 2]), c))
+        assert on_z == pytest.approx(a * b / (a * b + b * c + c * a), abs=0.02)
+
+
+def test_signed_distance_inside_and_outside(rng: np.random.Generator) -> None:
+    box = Primitive("box", (0.01, 0.02, 0.03), np.eye(4))
+    assert box.signed_distance(np.array([[0.0, 0.0, 0.0], [0.02, 0.0, 0.0]])) == pytest.approx([-0.01, 0.01])
+    cyl = Primitive("cylinder", (0.01, 0.03), np.eye(4))
+    assert cyl.signed_distance(np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.05], [0.02, 0.0, 0.0]])) == pytest.approx(
+        [-0.01, 0.02, 0.01]
+    )
+
+
+def test_outer_surface_only() -> None:
+    """A sphere inside a box adds no surface points."""
+    rng = np.random.default_rng(0)
+    box = Primitive("box", (0.05, 0.05, 0.05), np.eye(4))
+    ball = Primitive("sphere", (0.02,), np.eye(4))
+    pts = surface_points([box, ball], 3000, rng)
+    assert len(pts) == 3000 and np.all(np.isclose(np.max(np.abs(pts), axis=1), 0.05))
+
+
+def test_neodavid_hull_covers_its_hand_in_the_cage(neodavid: RobotSpec, rng: np.random.Generator) -> None:
+    figures = hull_coverage(neodavid, rng, between=2)
+    assert figures["coverage_cage"] >= 0.95
+    assert figures["surface_points"] >= 5000
+    assert 0.0 < figures["void_cage"] < 1.0
+
+
+def test_coverage_falls_with_a_thinner_hull(neodavid: RobotSpec, rng: np.random.Generator) -> None:
+    robot = PinocchioRobot(neodavid)
+    q = neodavid.home()
+    full = coverage(robot, q, rng, surface_samples=3000, volume_samples=20000)
+    thin_hull = neodavid.finger_flow.hull.with_changes(thickness=0.01)
+    robot.spec = replace(neodavid, finger_flow=neodavid.finger_flow.with_changes(hull=thin_hull))
+    thin = coverage(robot, q, rng, surface_samples=3000, volume_samples=20000)
+    assert thin.coverage < full.coverage - 0.2
+    assert thin.worst_outside_m > 0.004

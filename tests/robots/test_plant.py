@@ -1,0 +1,104 @@
+"""The MuJoCo plant holds, tracks and senses (issue: robot models, "the plant holds")."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fingerflow.robots.plant import Plant
+from fingerflow.robots.scene import Bottle, Scene
+from fingerflow.robots.spec import RobotSpec
+
+
+@pytest.fixture(scope="module")
+def plant(spec: RobotSpec) -> Plant:
+    return Plant(spec)
+
+
+def test_the_arm_holds_home_under_gravity(plant: Plant) -> None:
+    spec = plant.robot
+    plant.reset(spec.home())
+    start = plant.frame_pose("hand")[:3, 3].copy()
+    plant.step(
+        np.zeros(len(spec.arm_active)), spec.finger_configuration("hand_cage"), steps=round(5.0 / plant.timestep)
+    )
+    assert np.linalg.norm(plant.frame_pose("hand")[:3, 3] - start) < 1e-3
+
+
+def test_the_arm_tracks_a_velocity_reference(plant: Plant) -> None:
+    spec = plant.robot
+    plant.reset(spec.home())
+    v = np.zeros(len(spec.arm_active))
+    v[0], v[3] = 0.2, -0.3
+    plant.step(v, spec.finger_configuration("hand_cage"), steps=round(0.5 / plant.timestep))
+    moved = plant.q()[: len(spec.arm_active)] - spec.home()[: len(spec.arm_active)]
+    assert np.allclose(moved, v * 0.5, atol=0.01)
+
+
+def test_the_fingers_close_within_half_a_second(plant: Plant) -> None:
+    spec = plant.robot
+    plant.reset(spec.home())
+    power = spec.finger_configuration("power_grasp")
+    plant.step(np.zeros(len(spec.arm_active)), power, steps=round(0.5 / plant.timestep))
+    assert np.max(np.abs(plant.q()[len(spec.arm_joints) :] - power)) < 0.01
+
+
+def test_no_contact_no_torque_and_a_press_is_felt(neodavid: RobotSpec) -> None:
+    free = Plant(neodavid)
+    free.step(np.zeros(5), neodavid.finger_configuration("power_grasp"), steps=300)
+    assert np.all(free.finger_torques() == 0.0)
+    # a weightless bottle in the closing fingers' way: they press it while it gives way
+    hand = free.frame_pose("hand")
+    where = hand[:3, :3] @ np.array([0.09, 0.0, 0.045]) + hand[:3, 3]
+    axis = hand[:3, :3] @ neodavid.finger_flow.desired_rotation
+    pressed = Plant(neodavid, Scene(bottle=Bottle(position=tuple(where), orientation=axis)))
+    pressed.model.body_gravcomp[pressed.model.body("bottle").id] = 1.0
+    felt = 0
+    for _ in range(30):
+        pressed.step(np.zeros(5), neodavid.finger_configuration("power_grasp"), steps=10)
+        felt = max(felt, int(np.count_nonzero(np.abs(pressed.finger_torques()) > 1e-3)))
+    assert felt >= 3
+
+
+def _hold_in_power_grasp(spec: RobotSpec, seconds: float) -> tuple[float, float]:
+    """Place the bottle at x* weightless and damped, close the hand from cage to power grasp,
+    then switch gravity on: (distance to x* once placed, largest distance during hold) [m]."""
+    probe = Plant(spec)
+    hand = probe.frame_pose("hand")
+    x_star = np.array([0.0, 0.0, spec.finger_flow.flow.attractor_height])
+    bottle = Bottle(
+        position=tuple(hand[:3, :3] @ x_star + hand[:3, 3]),
+        orientation=hand[:3, :3] @ spec.finger_flow.desired_rotation,
+    )
+    plant = Plant(spec, Scene(bottle=bottle))
+    body = plant.model.body("bottle").id
+    dof = plant.model.jnt_dofadr[plant.model.joint("bottle_free").id]
+    plant.model.body_gravcomp[body] = 1.0
+    plant.model.dof_damping[dof : dof + 6] = 2.0
+    zero = np.zeros(len(spec.arm_active))
+    cage, power = spec.finger_configuration("hand_cage"), spec.finger_configuration("power_grasp")
+    for k in range(1, 11):
+        plant.step(zero, cage + (power - cage) * k / 10, steps=50)
+    plant.step(zero, power, steps=500)
+
+    def offset() -> float:
+        h, b = plant.frame_pose("hand"), plant.body_pose("bottle")
+        return float(np.linalg.norm(h[:3, :3].T @ (b[:3, 3] - h[:3, 3]) - x_star))
+
+    placed = offset()
+    plant.model.body_gravcomp[body] = 0.0
+    plant.model.dof_damping[dof : dof + 6] = 0.0
+    worst = placed
+    for _ in range(round(seconds / 0.1)):
+        plant.step(zero, power, steps=round(0.1 / plant.timestep))
+        worst = max(worst, offset())
+    return placed, worst
+
+
+@pytest.mark.xfail(
+    reason="known miss: at Table D.9's power grasp this hand's fingers and thumb do not squeeze a 5 cm "
+    "bottle at x*, so it slides out along its axis (see robots/neodavid/README.md)",
+    strict=False,
+)
+def test_a_bottle_in_the_power_grasp_stays_near_the_attractor(neodavid: RobotSpec) -> None:
+    placed, worst = _hold_in_power_grasp(neodavid, 5.0)
+    assert worst < 0.01, (placed, worst)

@@ -1,0 +1,71 @@
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from fingerflow.robots.spec import ROBOTS_DIR, RobotSpec, available, load_spec
+
+from fingerflow._yaml import ConfigError
+
+
+def test_both_robots_are_available() -> None:
+    assert {"neodavid", "allegro_xarm7"} <= set(available())
+
+
+def test_neodavid_joint_groups_and_configurations(neodavid: RobotSpec) -> None:
+    assert len(neodavid.arm_active) == 5 and set(neodavid.arm_locked) == {"wrist_1", "wrist_2"}
+    assert len(neodavid.finger_joints) == 20 and list(neodavid.fingers) == [
+        "thumb",
+        "index",
+        "middle",
+        "ring",
+        "little",
+    ]
+    assert len(neodavid.full_joints) == 27 and len(neodavid.reduced_joints) == 25
+    # Table D.9: hand cage and power grasp
+    assert np.allclose(neodavid.finger_configuration("hand_cage")[:4], [-0.524, 0.524, 0, 0])
+    assert np.allclose(neodavid.finger_configuration("power_grasp")[8:12], [0, 0.5, 1.0, 1.0])
+    assert np.allclose(neodavid.finger_configuration("power_grasp")[16:], [0, 0.7, 0.5, 0.5])
+    home = neodavid.home()
+    assert home.shape == (27,) and np.allclose(home[7:], neodavid.finger_configuration("hand_cage"))
+    with pytest.raises(KeyError, match=r"'fist' is unknown"):
+        neodavid.finger_configuration("fist")
+
+
+def test_unknown_robot_names_the_known_ones() -> None:
+    with pytest.raises(ConfigError, match=r"robot 'nao' is unknown; known: .*neodavid"):
+        load_spec("nao")
+
+
+def _robot_yaml(tmp_path: Path, **changes: object) -> Path:
+    data = yaml.safe_load((ROBOTS_DIR / "neodavid" / "robot.yaml").read_text())
+    data.update(changes)
+    data["urdf"] = str(ROBOTS_DIR / "neodavid" / "neodavid.urdf") if "urdf" not in changes else changes["urdf"]
+    data["finger_flow"] = str(ROBOTS_DIR / "neodavid" / "finger_flow.yaml")
+    path = tmp_path / "robot.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def test_a_missing_urdf_is_named(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError, match=r"robot.urdf: URDF file '.*nowhere.urdf' does not exist"):
+        load_spec(_robot_yaml(tmp_path, urdf=str(tmp_path / "nowhere.urdf")))
+
+
+def test_bad_fields_are_named(tmp_path: Path) -> None:
+    spec = yaml.safe_load((ROBOTS_DIR / "neodavid" / "robot.yaml").read_text())
+    with pytest.raises(ConfigError, match=r"robot.home.arm: must have 5 entries"):
+        load_spec(_robot_yaml(tmp_path, home={"arm": [0.0, 0.0], "fingers": "hand_cage"}))
+    with pytest.raises(ConfigError, match=r"robot.home.fingers: must be one of hand_cage, power_grasp"):
+        load_spec(_robot_yaml(tmp_path, home={"arm": [0.0] * 5, "fingers": "fist"}))
+    joints = dict(spec["joints"])
+    joints["fingers"] = {k: joints["fingers"][k] for k in ("index", "thumb", "middle", "ring", "little")}
+    with pytest.raises(ConfigError, match=r"listed in that order"):
+        load_spec(_robot_yaml(tmp_path, joints=joints))
+    plant = dict(spec["plant"], timestep=0.1)
+    with pytest.raises(ConfigError, match=r"robot.plant.timestep: must be <= 0.01, got 0.1"):
+        load_spec(_robot_yaml(tmp_path, plant=plant))
+    with pytest.raises(ConfigError, match=r"robot.colour: unknown field"):
+        load_spec(_robot_yaml(tmp_path, colour="red"))
