@@ -26,12 +26,14 @@ def as_array(name: str, value: Any, shape: tuple[int | None, ...]) -> FloatArray
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as error:
         raise ValueError(f"{name} must be numeric, got {_describe(value)}") from error
+    if array.shape == shape and np.isfinite(array).all():  # the common case, fast
+        return array
     if array.ndim != len(shape) or any(
         want is not None and got != want for got, want in zip(array.shape, shape, strict=True)
     ):
         expected = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
         raise ValueError(f"{name} must have shape {expected}, got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise ValueError(f"{name} must be finite, got {_describe(value)}")
     return array
 

@@ -22,7 +22,19 @@ def _controller(args: argparse.Namespace) -> FingerFlow:
     return FingerFlow.from_yaml(args.params) if args.params else FingerFlow.default()
 
 
-def _table(rows: dict[str, Any]) -> str:
+def _flat(rows: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in rows.items():
+        if isinstance(value, dict) and value:
+            out.update(_flat(value, f"{prefix}{key}."))
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
+def _table(figures: dict[str, Any]) -> str:
+    """One line per figure; nested mappings become dotted keys (``per_solver.osqp.median_us``)."""
+    rows = _flat(figures)
     width = max(len(k) for k in rows)
     lines = []
     for key, value in rows.items():
@@ -102,16 +114,17 @@ def add_command(parent: Any, name: str, help_text: str, func: Command, params: b
     return p
 
 
-def _plugins(sub: Any) -> None:
+def _plugins(sub: Any, bench: Any) -> None:
     """Commands of the stack's other packages, registered under the entry-point group
-    ``fingerflow.commands`` (so the method itself imports none of them)."""
+    ``fingerflow.commands`` as ``register(commands, bench)`` (top-level subcommands and the
+    ``bench`` group), so the method itself imports none of them."""
     for entry in entry_points(group="fingerflow.commands"):
         try:
             register = entry.load()
         except ImportError as error:  # that package's dependencies are not installed
             sub.add_parser(entry.name, help=f"unavailable: {error}")
             continue
-        register(sub)
+        register(sub, bench)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -139,7 +152,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--duration", type=float, default=5.0)
     p.add_argument("--finger-lag", type=float, default=0.05, help="finger time constant [s]")
     p.add_argument("--cage", action="store_true", help="hold the fingers in the hand cage")
-    _plugins(sub)
+    _plugins(sub, bench)
     return parser
 
 

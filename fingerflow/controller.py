@@ -28,7 +28,7 @@ from fingerflow._yaml import ConfigError
 from fingerflow.fingers import finger_targets
 from fingerflow.flow import Region, semi_tangent_flow
 from fingerflow.hull import HandHull
-from fingerflow.orientation import co_stiffness, nearest_rotation, orientation_regulator
+from fingerflow.orientation import co_stiffness, nearest_rotation
 from fingerflow.params import FingerFlowParams
 from fingerflow.point import PointHull, point_flow
 
@@ -71,6 +71,8 @@ class FingerFlow:
         self.params = params
         self._g = co_stiffness(params.stiffness)
         self._finger_gain = tuple(float(g) for g in params.finger_gain)
+        # Eq. (20) as ω = vee(asym(ᴴR_O · (ᴴR_dᵀ G))): the constant product once
+        self._rd_g = params.desired_rotation.T @ self._g
         hull = self.hull(params.hand_cage)
         palm_gap = params.flow.attractor_height - (hull.params.palm_height + hull.half_width)
         if palm_gap <= 0.0:
@@ -134,8 +136,37 @@ class FingerFlow:
             rotation = nearest_rotation(rotation)
         x1, x2, x3 = x.tolist()
         flow, region, gamma, eta, angle = point_flow(PointHull(p.hull, q.tolist(), p.object_radius), x1, x2, x3, p.flow)
-        w1, w2, w3 = orientation_regulator(rotation, p.desired_rotation, self._g).tolist()
-        v1, v2, v3 = -flow[0], -flow[1], -flow[2]
+        twist, saturated, epsilon, targets = self.references(x, rotation, flow, object_twist)
+        return StepResult(
+            hand_twist=_frozen(twist),
+            finger_targets=_frozen(targets),
+            object_velocity=_frozen(np.array(flow)),
+            region=region,
+            gamma=gamma,
+            eta=eta,
+            angle=angle,
+            closing=epsilon,
+            saturated=saturated,
+        )
+
+    def references(
+        self,
+        object_position: FloatArray,
+        object_rotation: FloatArray,
+        object_flow: tuple[float, float, float] | FloatArray,
+        object_twist: FloatArray | None = None,
+    ) -> tuple[FloatArray, bool, float, FloatArray]:
+        """Hand and finger references for a given object flow ``f`` (Eq. (19)-(21), (32)-(33)):
+        ``(twist, saturated, ε, q_{f,r})`` with ``v = -f`` (``- ω × x``), ``ω`` of Eq. (20).
+
+        :meth:`step` calls it with the semi-tangent flow; a baseline (PBVS) with its own law.
+        Inputs are taken as already checked (``object_rotation`` a rotation).
+        """
+        p = self.params
+        x1, x2, x3 = (float(v) for v in object_position)
+        (_, e01, e02), (e10, _, e12), (e20, e21, _) = (object_rotation @ self._rd_g).tolist()
+        w1, w2, w3 = 0.5 * (e21 - e12), 0.5 * (e02 - e20), 0.5 * (e10 - e01)  # Eq. (20)
+        v1, v2, v3 = -float(object_flow[0]), -float(object_flow[1]), -float(object_flow[2])
         if p.compensate_rotation:  # v - ω × x
             v1 -= w2 * x3 - w3 * x2
             v2 -= w3 * x1 - w1 * x3
@@ -153,14 +184,4 @@ class FingerFlow:
         e1, e2, e3 = x1, x2, x3 - p.flow.attractor_height
         g1, g2, g3 = self._finger_gain
         epsilon = math.exp(-(g1 * e1 * e1 + g2 * e2 * e2 + g3 * e3 * e3))  # Eq. (33)
-        return StepResult(
-            hand_twist=_frozen(twist),
-            finger_targets=_frozen(finger_targets(epsilon, p.hand_cage, p.power_grasp)),
-            object_velocity=_frozen(np.array(flow)),
-            region=region,
-            gamma=gamma,
-            eta=eta,
-            angle=angle,
-            closing=epsilon,
-            saturated=saturated,
-        )
+        return twist, saturated, epsilon, finger_targets(epsilon, p.hand_cage, p.power_grasp)

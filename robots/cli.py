@@ -37,7 +37,7 @@ def cmd_list(args: argparse.Namespace) -> dict[str, Any]:
     return out
 
 
-def register(sub: Any) -> None:
+def register(sub: Any, bench: Any) -> None:
     robot = sub.add_parser("robot", help="robot models: check, bench, list")
     group = robot.add_subparsers(dest="robot_command", required=True)
     p = add_command(group, "check", "kinematics of the three loaders and the hull's coverage", cmd_check, params=False)
