@@ -1,0 +1,103 @@
+"""The two baselines of the simulation study (Sec. 6.4.1, Table 2).
+
+* **PBVS**: position-based visual servoing, the linear law ``ẋ = -A (x - x*)`` everywhere
+  (the same gain ``A`` as Finger Flow, no hull, so the object moves to ``x*`` in a straight
+  line in ``{H}``), with Finger Flow's orientation regulator and finger closing law.
+* **Open-loop FF**: at ``t = 0`` Finger Flow is integrated from the initial object pose, as
+  if the object stood still in the world, on a free-flying hand; the hand twist and finger
+  targets of that plan are then replayed with no object feedback.
+
+Both return :class:`fingerflow.controller.StepResult`, like :meth:`FingerFlow.step`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fingerflow._checks import FloatArray, as_array
+from fingerflow.controller import FingerFlow, StepResult
+from fingerflow.flow import Region
+from fingerflow.kinematic import exp_so3
+from fingerflow.orientation import nearest_rotation
+
+
+class PBVS:
+    """The linear law with Finger Flow's gain, orientation regulator and finger closing."""
+
+    def __init__(self, ff: FingerFlow) -> None:
+        self.ff = ff
+        p = ff.params.flow
+        self._gain = np.array([p.a1, p.a1, p.a3])
+        self._target = np.array([0.0, 0.0, p.attractor_height])
+
+    def step(self, object_position: FloatArray, object_rotation: FloatArray, q_fingers: FloatArray) -> StepResult:
+        x = as_array("object_position", object_position, (3,))
+        rotation = nearest_rotation(as_array("object_rotation", object_rotation, (3, 3)))
+        as_array("q_fingers", q_fingers, (self.ff.params.hull.n_finger_joints,))
+        flow = -self._gain * (x - self._target)
+        twist, saturated, epsilon, targets = self.ff.references(x, rotation, flow)
+        twist.flags.writeable = False
+        targets.flags.writeable = False
+        flow.flags.writeable = False
+        return StepResult(twist, targets, flow, Region.CONE, float("nan"), 0.0, 0.0, epsilon, saturated)
+
+
+class OpenLoopFF:
+    """Finger Flow planned once from the initial object pose, then replayed blind.
+
+    Args:
+        ff: the controller.
+        object_position, object_rotation: the object's pose in ``{H}`` at ``t = 0``.
+        duration, dt: length and step [s] of the plan; after it the hand stands still.
+        finger_time_constant: lag [s] of the planned fingers toward their targets.
+    """
+
+    def __init__(
+        self,
+        ff: FingerFlow,
+        object_position: FloatArray,
+        object_rotation: FloatArray,
+        duration: float = 6.0,
+        dt: float = 1e-3,
+        finger_time_constant: float = 0.05,
+    ) -> None:
+        self.ff, self.dt = ff, dt
+        p = ff.params
+        hand_r, hand_p = np.eye(3), np.zeros(3)
+        obj_p = as_array("object_position", object_position, (3,)).copy()
+        obj_r = nearest_rotation(as_array("object_rotation", object_rotation, (3, 3)))
+        q = p.hand_cage.copy()
+        steps = round(duration / dt)
+        self._plan: list[StepResult] = []
+        for _ in range(steps):
+            out = ff.step(hand_r.T @ (obj_p - hand_p), hand_r.T @ obj_r, q)
+            self._plan.append(out)
+            v, w = out.hand_twist[:3], out.hand_twist[3:]
+            hand_p = hand_p + hand_r @ v * dt
+            hand_r = hand_r @ exp_so3(w * dt)
+            q = q + (out.finger_targets - q) * min(1.0, dt / finger_time_constant)
+        self.final_hand_position, self.final_hand_rotation = hand_p, hand_r
+
+    @property
+    def duration(self) -> float:
+        return len(self._plan) * self.dt
+
+    def step(self, t: float) -> StepResult:
+        """The planned references at time ``t`` [s] (zero-order hold); no object input."""
+        k = int(t / self.dt) if t >= 0 else 0
+        if k < len(self._plan):
+            return self._plan[k]
+        last = self._plan[-1]
+        still = np.zeros(6)
+        still.flags.writeable = False
+        return StepResult(
+            still,
+            last.finger_targets,
+            last.object_velocity,
+            last.region,
+            last.gamma,
+            last.eta,
+            last.angle,
+            last.closing,
+            False,
+        )

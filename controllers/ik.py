@@ -1,0 +1,261 @@
+"""Differential IK: from the hand twist of Finger Flow to the active arm joints' velocities.
+
+The decision variable is ``q̇`` of the active joints (neoDavid: 5; footnote 6); every other
+joint gets exactly zero. With ``J = [J_v; J_ω]`` the Jacobian of ``{H}`` in its own frame
+(Pinocchio ``LOCAL``, at the measured configuration) and the body twist ``[v; ω]`` of
+``FingerFlow.step``, the IK has three priorities (footnote 7: 5 joints cannot track 6-D):
+
+1. translation, exactly: the equality constraint ``J_v q̇ = s v`` with ``s = 1`` whenever
+   the limits allow it, else the largest ``s ∈ [0, 1]`` they allow (``w_s s`` in the cost):
+   the hand then moves slower but keeps the flow's direction, which is what keeps the object
+   off the hull;
+2. orientation, in what the translation leaves free: ``w_r |J_ω q̇ - ω|²``;
+3. posture, below both: ``w_p |q̇ - K_p (q_pref - q)|²``, plus damping ``λ |q̇|²``;
+
+subject to the joint limits over one control period, ``q_min + m ≤ q + q̇ dt ≤ q_max - m``
+(a joint already inside the margin may stay, not go deeper), and ``|q̇| ≤ q̇_max``: one QP in
+``[q̇; s]`` per tick. Its mode is ``exact`` (``s = 1``, no limit active), ``limited``
+(``s = 1``, some limit active) or ``scaled`` (``s < 1``). If the solver fails, the command is
+damped least squares scaled into the limits (``fallback``). :meth:`DifferentialIK.solve` never
+raises: bad input gives a zero command (``bad_input``); every mode is counted in
+:attr:`DifferentialIK.counts`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from fingerflow.controllers.params import IKParams
+from fingerflow.controllers.qp import QPSolver, make_solver
+from fingerflow.robots.pinocchio_model import PinocchioRobot
+
+from fingerflow._checks import FloatArray
+
+SCALE_WEIGHT = 1e4  # w_s: the translation's scale s outweighs any orientation or posture cost
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """One IK command.
+
+    Attributes:
+        velocity: ``q̇`` of the active joints [rad/s].
+        mode: ``exact``, ``limited``, ``scaled``, ``fallback`` or ``bad_input`` (module docstring).
+        scale: ``s``, the share of the translation tracked (1 in modes exact and limited).
+        jacobian, twist: what it solved for (for the errors below).
+    """
+
+    velocity: FloatArray
+    mode: str
+    scale: float
+    jacobian: FloatArray
+    twist: FloatArray
+
+    @property
+    def translation_error(self) -> float:
+        """``|J_v q̇ - v|`` [m/s]."""
+        return float(np.linalg.norm(self.jacobian[:3] @ self.velocity - self.twist[:3]))
+
+    @property
+    def rotation_error(self) -> float:
+        """``|J_ω q̇ - ω|`` [rad/s]."""
+        return float(np.linalg.norm(self.jacobian[3:] @ self.velocity - self.twist[3:]))
+
+
+class ArmModel:
+    """Pinocchio model of the active joints alone: the robot's model with every other joint
+    locked at its home (or locked) value; ``{H}`` does not depend on the fingers."""
+
+    def __init__(self, robot: PinocchioRobot, frame: str = "hand", active: tuple[str, ...] | None = None) -> None:
+        spec = robot.spec
+        self.active = tuple(active) if active is not None else spec.arm_active
+        unknown = [name for name in self.active if name not in spec.full_joints]
+        if unknown:
+            raise ValueError(
+                f"active joint {unknown[0]!r} is unknown; robot {spec.name!r} has {list(spec.full_joints)}"
+            )
+        model = robot.full.model
+        reference = robot.full.to_pin(spec.home())
+        lock = [model.getJointId(n) for n in spec.full_joints if n not in self.active]
+        self.model = pin.buildReducedModel(model, lock, reference)
+        self.data = self.model.createData()
+        link = spec.frames.get(frame, frame)
+        if not self.model.existFrame(link):
+            raise ValueError(f"frame {frame!r} is unknown to robot {spec.name!r}")
+        self.frame = int(self.model.getFrameId(link))
+        order = [self.model.joints[self.model.getJointId(n)].idx_q for n in self.active]
+        self._order = np.array(order)
+        self.n = len(self.active)
+        lim = robot.limits()
+        index = [spec.full_joints.index(n) for n in self.active]
+        self.lower, self.upper, self.velocity_limit = lim.lower[index], lim.upper[index], lim.velocity[index]
+        self.home = spec.home()[index]
+
+    def jacobian(self, q: FloatArray) -> FloatArray:
+        """``J`` (6, n) of the frame in its own axes (``LOCAL``), columns in ``active`` order."""
+        q_pin = np.empty(self.n)
+        q_pin[self._order] = q
+        jac = pin.computeFrameJacobian(self.model, self.data, q_pin, self.frame, pin.LOCAL)
+        out: FloatArray = jac[:, self._order]
+        return out
+
+    def pose(self, q: FloatArray) -> FloatArray:
+        q_pin = np.empty(self.n)
+        q_pin[self._order] = q
+        pin.framesForwardKinematics(self.model, self.data, q_pin)
+        out: FloatArray = self.data.oMf[self.frame].homogeneous.copy()
+        return out
+
+
+def velocity_bounds(arm: ArmModel, q: FloatArray, params: IKParams) -> tuple[FloatArray, FloatArray]:
+    """Box on ``q̇``: limits over ``dt`` with the margin, velocity limits; always holds 0."""
+    vmax = arm.velocity_limit * params.velocity_scale
+    m, dt = params.limit_margin, params.dt
+    lower = np.maximum(-vmax, np.minimum(0.0, (arm.lower + m - q) / dt))
+    upper = np.minimum(vmax, np.maximum(0.0, (arm.upper - m - q) / dt))
+    return lower, upper
+
+
+def _solve3(m: FloatArray, r: FloatArray) -> FloatArray | None:
+    """``m⁻¹ r`` for a 3×3 ``m`` by Cramer's rule (numpy's solver costs ~10 µs here)."""
+    (a, b, c), (d, e, f), (g, h, i) = m.tolist()
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    if abs(det) < 1e-300:
+        return None
+    x, y, z = r.tolist()
+    return np.array(
+        [
+            (x * (e * i - f * h) - b * (y * i - f * z) + c * (y * h - e * z)) / det,
+            (a * (y * i - f * z) - x * (d * i - f * g) + c * (d * z - y * g)) / det,
+            (a * (e * z - y * h) - b * (d * z - y * g) + x * (d * h - e * g)) / det,
+        ]
+    )
+
+
+def scale_into(velocity: FloatArray, lower: FloatArray, upper: FloatArray) -> FloatArray:
+    """The largest ``s ∈ [0, 1]`` times ``velocity`` inside the box (which holds 0)."""
+    scale = 1.0
+    for v, lo, hi in zip(velocity, lower, upper, strict=True):
+        if v > hi:
+            scale = min(scale, hi / v)
+        elif v < lo:
+            scale = min(scale, lo / v)
+    return np.clip(scale * velocity, lower, upper)
+
+
+class DifferentialIK:
+    """The QP differential IK (module docstring) for one robot, frame and set of active joints."""
+
+    def __init__(
+        self,
+        robot: PinocchioRobot,
+        params: IKParams | None = None,
+        frame: str = "hand",
+        active: tuple[str, ...] | None = None,
+        posture: FloatArray | None = None,
+    ) -> None:
+        self.params = params or IKParams.default()
+        self.arm = ArmModel(robot, frame, active)
+        n = self.arm.n
+        if n < 4:
+            raise ValueError(f"the IK needs at least 4 active joints (3 for the translation), got {n}")
+        self.posture = self.arm.home if posture is None else np.asarray(posture, dtype=np.float64)
+        if self.posture.shape != (n,) or not np.all(np.isfinite(self.posture)):
+            raise ValueError(f"posture must be {n} finite joint values, got {posture!r}")
+        self.solver_name = self.params.solver
+        self._qp: QPSolver = make_solver(self.params.solver, n + 1, 3)
+        p = self.params
+        self._reg2 = 2.0 * (p.posture_weight + p.damping) * np.eye(n)
+        self._hess = np.zeros((n + 1, n + 1))
+        self._hess[n, n] = 2.0  # s ∈ [0, 1] with pull w_s ≫ 1: at its bound 1 whenever feasible
+        self._grad = np.zeros(n + 1)
+        self._grad[n] = -SCALE_WEIGHT
+        rate = p.posture_weight * p.posture_gain
+        self._two_rate, self._two_pull = 2.0 * rate, 2.0 * rate * self.posture
+        self._two_wr = 2.0 * p.orientation_weight
+        self._rate = 1.0 / p.dt
+        self._lower = np.zeros(n + 1)  # s ∈ [0, 1]
+        self._upper = np.ones(n + 1)
+        self._rows = np.zeros((3, n + 1))
+        self._zero3 = np.zeros(3)
+        vmax = self.arm.velocity_limit * p.velocity_scale
+        self._box = (-vmax, vmax, self.arm.lower + p.limit_margin, self.arm.upper - p.limit_margin)
+        self.counts: Counter[str] = Counter()
+
+    @property
+    def n(self) -> int:
+        return self.arm.n
+
+    def solve(self, q: FloatArray, twist: FloatArray) -> IKResult:
+        """``q̇`` for the active joints at their measured values ``q`` (n,) [rad] and the body
+        twist ``[v; ω]`` (6,) of the frame [m/s, rad/s]. Never raises."""
+        n = self.n
+        q = np.asarray(q, dtype=np.float64)
+        twist = np.asarray(twist, dtype=np.float64)
+        if q.shape != (n,) or twist.shape != (6,) or not math.isfinite(float(q.sum() + twist.sum())):
+            self.counts["bad_input"] += 1
+            return IKResult(np.zeros(n), "bad_input", float("nan"), np.zeros((6, n)), np.zeros(6))
+        jac = self.arm.jacobian(q)
+        j_v, j_w = jac[:3], jac[3:]
+        v = twist[:3]
+        n1 = n + 1
+        # the QP ½ xᵀ P x + cᵀ x in x = [q̇; s]: P, c are twice the cost q̇ᵀ H q̇ + 2 gᵀ q̇ of
+        # orientation, posture and damping, minus w_s s; J_v q̇ - s v = 0; the box
+        hess, grad, rows, lower_s, upper_s = self._hess, self._grad, self._rows, self._lower, self._upper
+        hess[:n, :n] = self._two_wr * (j_w.T @ j_w) + self._reg2
+        grad[:n] = self._two_rate * q - (self._two_wr * (j_w.T @ twist[3:]) + self._two_pull)
+        rows[:, :n] = j_v
+        rows[:, n] = -v
+        vmin, vmax, low, high = self._box
+        rate = self._rate
+        lower, upper = lower_s[:n], upper_s[:n]
+        np.maximum(vmin, np.minimum(0.0, (low - q) * rate), out=lower)
+        np.minimum(vmax, np.maximum(0.0, (high - q) * rate), out=upper)
+        velocity, scale, mode = None, float("nan"), "fallback"
+        x = self._qp.solve(hess, grad, rows, self._zero3, lower_s, upper_s)
+        if x is not None and x.shape == (n1,):
+            velocity, scale = self._finish(x, j_v, v)
+            active = (velocity <= lower + 1e-12).any() or (velocity >= upper - 1e-12).any()
+            mode = "scaled" if scale < 1.0 else "limited" if active else "exact"
+        if velocity is None or not np.isfinite(velocity).all():
+            mode, scale = "fallback", float("nan")
+            damped = jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(6), twist)
+            velocity = scale_into(damped, lower, upper)
+        velocity = np.minimum(np.maximum(velocity, lower), upper)  # solver tolerances never cross a limit
+        self.counts[mode] += 1
+        return IKResult(velocity, mode, scale, jac, twist)
+
+    def joint_velocity(self, result: IKResult, names: tuple[str, ...]) -> FloatArray:
+        """``result``'s velocity spread over the joints ``names`` (e.g. all arm joints): the
+        active ones get theirs, every other joint exactly zero."""
+        out = np.zeros(len(names))
+        for i, name in enumerate(self.arm.active):
+            if name in names:
+                out[names.index(name)] = result.velocity[i]
+        return out
+
+    def bounds(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The box on ``q̇`` at ``q`` (as :func:`velocity_bounds`)."""
+        vmin, vmax, low, high = self._box
+        rate = self._rate
+        return np.maximum(vmin, np.minimum(0.0, (low - q) * rate)), np.minimum(vmax, np.maximum(0.0, (high - q) * rate))
+
+    def _finish(self, x: FloatArray, j_v: FloatArray, v: FloatArray) -> tuple[FloatArray, float]:
+        """``(q̇, s)`` from the QP's solution, the equality made exact for inexact solvers."""
+        n = self.n
+        velocity, scale = x[:n], float(min(1.0, max(0.0, x[n])))
+        if scale > 1.0 - 1e-9:
+            scale = 1.0
+        if self._qp.exact:  # active-set solvers meet equalities to rounding
+            return velocity, scale
+        # ADMM and interior-point solvers leave ~their tolerance on J_v q̇ = s v
+        residual = scale * v - j_v @ velocity
+        if float(residual @ residual) > 1e-20 * (1.0 + float(v @ v)):
+            correction = _solve3(j_v @ j_v.T, residual)
+            if correction is not None:
+                velocity = velocity + j_v.T @ correction
+        return velocity, scale

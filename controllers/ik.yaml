@@ -1,0 +1,10 @@
+# Differential IK of the hand twist (ours; the paper maps with Eq. (22)). Units: s, m, rad.
+dt: 0.001                  # control period [s]: position limits must hold over it
+solver: daqp               # daqp | osqp (own APIs, the fast paths) | qpsolvers:<name> (see qp.py)
+orientation_weight: 1.0    # w_r on |J_ω q̇ - ω|^2, below the exact translation [1/(rad/s)^2]
+posture_weight: 1.0e-3     # w_p on |q̇ - K_p (q_pref - q)|^2 [1/(rad/s)^2]
+posture_gain: 1.0          # K_p [1/s]
+damping: 1.0e-8            # λ on |q̇|^2 [1/(rad/s)^2]
+limit_margin: 0.02         # stay this far inside the position limits [rad]
+velocity_scale: 1.0        # share of the URDF velocity limits the IK may use
+singular_value_min: 1.0e-4 # below it the translational Jacobian counts as singular [m/rad]

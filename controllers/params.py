@@ -1,0 +1,115 @@
+"""Parameters of the controllers, from YAML with the defaults in ``controllers/*.yaml``.
+
+Each file is validated on load; an error names the field and its value.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fingerflow._checks import FloatArray
+from fingerflow._yaml import ConfigError, Fields, load_mapping
+
+HERE = Path(__file__).resolve().parent
+
+
+@dataclass(frozen=True)
+class IKParams:
+    """The differential IK (see ``controllers/ik.yaml`` for the meaning and units)."""
+
+    dt: float = 0.001
+    solver: str = "daqp"
+    orientation_weight: float = 1.0
+    posture_weight: float = 1e-3
+    posture_gain: float = 1.0
+    damping: float = 1e-8
+    limit_margin: float = 0.02
+    velocity_scale: float = 1.0
+    singular_value_min: float = 1e-4
+
+    @staticmethod
+    def default() -> IKParams:
+        return IKParams.from_yaml(HERE / "ik.yaml")
+
+    @staticmethod
+    def from_yaml(path: str | Path) -> IKParams:
+        return IKParams.from_dict(load_mapping(path))
+
+    @staticmethod
+    def from_dict(data: Any, where: str = "ik") -> IKParams:
+        f = Fields(data, where)
+        solver = f.raw("solver", "daqp")
+        if not isinstance(solver, str) or not solver:
+            raise ConfigError(f"{f.where('solver')}: must be a solver name, got {solver!r}")
+        params = IKParams(
+            dt=f.number("dt", minimum=0.0, exclusive=True, maximum=0.1),
+            solver=solver,
+            orientation_weight=f.number("orientation_weight", 1.0, minimum=0.0),
+            posture_weight=f.number("posture_weight", 1e-3, minimum=0.0),
+            posture_gain=f.number("posture_gain", 1.0, minimum=0.0),
+            damping=f.number("damping", 1e-8, minimum=0.0, exclusive=True),
+            limit_margin=f.number("limit_margin", 0.02, minimum=0.0),
+            velocity_scale=f.number("velocity_scale", 1.0, minimum=0.0, exclusive=True, maximum=1.0),
+            singular_value_min=f.number("singular_value_min", 1e-4, minimum=0.0, exclusive=True),
+        )
+        f.done()
+        return params
+
+
+@dataclass(frozen=True)
+class SequenceParams:
+    """Grasp confirmation and the pouring and placing motion (Sec. 6, App. D.2, Table D.10).
+
+    Attributes:
+        torque_min: ``τ_min`` [N m], the external torque a finger joint must feel.
+        joints_min: ``n_c``, how many finger joints must feel it.
+        hold_time: how long [s] the condition must hold without a break (paper: 1 s).
+        pour_posture: ``q_{a,p}`` [rad], active arm joints; place_posture: ``q_{a,e}`` [rad].
+        posture_gain: ``A_c`` diagonal [1/s] (Eq. (D.1)).
+        blend_time: duration [s] of the blend ``k(τ) = ½[1 + tanh(5(τ - 1))]``, τ in [0, 2].
+        pour_time, place_time: how long [s] each motion lasts before the next phase.
+    """
+
+    torque_min: float
+    joints_min: int
+    hold_time: float
+    pour_posture: FloatArray
+    place_posture: FloatArray
+    posture_gain: FloatArray
+    blend_time: float
+    pour_time: float
+    place_time: float
+
+    @staticmethod
+    def from_yaml(path: str | Path, n_arm: int) -> SequenceParams:
+        return SequenceParams.from_dict(load_mapping(path), n_arm)
+
+    @staticmethod
+    def default(n_arm: int = 5) -> SequenceParams:
+        return SequenceParams.from_yaml(HERE / "sequence.yaml", n_arm)
+
+    @staticmethod
+    def from_dict(data: Any, n_arm: int, where: str = "sequence") -> SequenceParams:
+        f = Fields(data, where)
+        joints_min = f.number("joints_min", minimum=1.0)
+        if joints_min != int(joints_min):
+            raise ConfigError(f"{f.where('joints_min')}: must be a whole number, got {joints_min!r}")
+        params = SequenceParams(
+            torque_min=f.number("torque_min", minimum=0.0, exclusive=True),
+            joints_min=int(joints_min),
+            hold_time=f.number("hold_time", minimum=0.0),
+            pour_posture=np.deg2rad(f.vector("pour_posture_deg", n_arm)),
+            place_posture=np.deg2rad(f.vector("place_posture_deg", n_arm)),
+            posture_gain=f.vector("posture_gain", n_arm),
+            blend_time=f.number("blend_time", minimum=0.0, exclusive=True),
+            pour_time=f.number("pour_time", minimum=0.0),
+            place_time=f.number("place_time", minimum=0.0),
+        )
+        f.done()
+        if np.any(params.posture_gain <= 0):
+            raise ConfigError(f"{where}.posture_gain: every entry must be > 0, got {list(params.posture_gain)}")
+        return params

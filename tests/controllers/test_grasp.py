@@ -1,0 +1,31 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fingerflow.controllers.grasp import GraspConfirmation
+
+
+def test_needs_the_full_second_above_threshold_on_enough_joints() -> None:
+    confirm = GraspConfirmation(torque_min=0.1, joints_min=6, hold_time=1.0)
+    six = np.r_[np.full(6, 0.15), np.zeros(14)]
+    five = np.r_[np.full(5, 0.15), np.zeros(15)]
+    dt = 0.001
+    assert not any(confirm.update(k * dt, five) for k in range(3000))
+    results = [confirm.update(3.0 + k * dt, six) for k in range(1002)]
+    assert not any(results[:1001]) and results[1001]  # confirmed only past 1 s
+
+
+def test_a_break_restarts_the_timer() -> None:
+    confirm = GraspConfirmation()
+    held = np.full(20, 0.2)
+    dt = 0.001
+    for k in range(900):
+        assert not confirm.update(k * dt, held)
+    assert not confirm.update(0.9, -0.05 * held)  # the object slips for one tick
+    assert not any(confirm.update(0.9 + k * dt, held) for k in range(1, 1000))
+    assert confirm.update(0.9 + 1001 * dt, held)
+
+
+def test_bad_thresholds_are_named() -> None:
+    with pytest.raises(ValueError, match="torque_min > 0"):
+        GraspConfirmation(torque_min=0.0)

@@ -1,0 +1,146 @@
+"""The QP differential IK: limits hold, translation is tracked exactly, a peer agrees."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from fingerflow.controllers.ik import DifferentialIK
+from fingerflow.controllers.params import IKParams
+from fingerflow.robots.pinocchio_model import PinocchioRobot
+
+
+def test_limits_hold_for_any_state_and_reference(neodavid_robot: PinocchioRobot, rng: np.random.Generator) -> None:
+    """10⁴ configurations (a third on or next to a limit) and twists (a quarter ten times too fast)."""
+    ik = DifferentialIK(neodavid_robot)
+    lo, hi, vmax = ik.arm.lower, ik.arm.upper, ik.arm.velocity_limit
+    dt = ik.params.dt
+    for k in range(10_000):
+        q = rng.uniform(lo, hi)
+        if k % 3 == 0:  # on a limit, or within 1 mrad of it
+            pick = rng.random(ik.n) < 0.5
+            q = np.where(pick, lo + rng.uniform(0, 1e-3, ik.n), hi - rng.uniform(0, 1e-3, ik.n))
+        twist = rng.normal(size=6) * np.array([0.5, 0.5, 0.5, 2.0, 2.0, 2.0]) * (10.0 if k % 4 == 0 else 1.0)
+        res = ik.solve(q, twist)
+        after = q + res.velocity * dt
+        assert np.all(np.isfinite(res.velocity))
+        assert np.all(after >= lo - 1e-12) and np.all(after <= hi + 1e-12), (q, twist, res)
+        assert np.all(np.abs(res.velocity) <= vmax + 1e-12)
+    # where the translation is blocked entirely (s = 0 at a degenerate vertex) a solver may
+    # give up: the command is then the damped least squares scaled into the limits, counted
+    assert ik.counts["fallback"] < 0.01 * 10_000 and ik.counts["bad_input"] == 0
+    arm = neodavid_robot.spec.arm_joints
+    full = ik.joint_velocity(res, arm)
+    assert full[arm.index("wrist_1")] == 0.0 and full[arm.index("wrist_2")] == 0.0
+
+
+def test_reachable_translation_is_tracked_exactly(neodavid_robot: PinocchioRobot, rng: np.random.Generator) -> None:
+    ik = DifferentialIK(neodavid_robot)
+    span = ik.arm.upper - ik.arm.lower
+    tracked = 0
+    for _ in range(300):
+        q = rng.uniform(ik.arm.lower + 0.2 * span, ik.arm.upper - 0.2 * span)
+        twist = rng.normal(size=6) * 0.05
+        res = ik.solve(q, twist)
+        if res.scale == 1.0:
+            tracked += 1
+            assert res.translation_error < 1e-6
+    assert tracked > 250
+
+
+def test_the_posture_task_stays_out_of_the_translation(
+    neodavid_robot: PinocchioRobot, rng: np.random.Generator
+) -> None:
+    base = IKParams.default()
+    with_posture = DifferentialIK(neodavid_robot, dataclasses.replace(base, posture_weight=0.5))
+    without = DifferentialIK(neodavid_robot, dataclasses.replace(base, posture_weight=0.0))
+    span = with_posture.arm.upper - with_posture.arm.lower
+    for _ in range(100):
+        q = rng.uniform(with_posture.arm.lower + 0.2 * span, with_posture.arm.upper - 0.2 * span)
+        twist = rng.normal(size=6) * 0.05
+        a, b = with_posture.solve(q, twist), without.solve(q, twist)
+        j_v = a.jacobian[:3]
+        assert np.linalg.norm(j_v @ a.velocity - j_v @ b.velocity) < 1e-6
+        # closer to the posture task's velocity K_p (q_pref - q) than without it
+        pull = with_posture.params.posture_gain * (with_posture.posture - q)
+        assert np.linalg.norm(a.velocity - pull) <= np.linalg.norm(b.velocity - pull) + 1e-9
+
+
+def test_agrees_with_pink(xarm_robot: PinocchioRobot, rng: np.random.Generator) -> None:
+    """Same model, frame and target: pink's FrameTask toward the pose advanced by the twist."""
+    import pink
+
+    # λ / σ_min² sets how far both damped solutions sit from the exact one: keep it ≪ 1e-4
+    params = dataclasses.replace(IKParams.default(), posture_weight=0.0, damping=1e-10)
+    ik = DifferentialIK(xarm_robot, params)
+    frame = xarm_robot.spec.frames["hand"]
+    task = pink.FrameTask(frame, position_cost=1.0, orientation_cost=1.0)
+    span = ik.arm.upper - ik.arm.lower
+    checked = 0
+    for _ in range(200):
+        q = rng.uniform(ik.arm.lower + 0.25 * span, ik.arm.upper - 0.25 * span)
+        if np.linalg.cond(ik.arm.jacobian(q)) > 30 or checked == 50:  # away from singularities
+            continue
+        twist = rng.normal(size=6) * 0.02
+        ours = ik.solve(q, twist)
+        assert ours.mode == "exact"
+        q_pin = np.empty(ik.n)
+        q_pin[ik.arm._order] = q
+        config = pink.Configuration(ik.arm.model, ik.arm.model.createData(), q_pin)
+        task.set_target(config.get_transform_frame_to_world(frame) * pin.exp6(pin.Motion(twist * params.dt)))
+        theirs_pin = pink.solve_ik(config, [task], params.dt, solver="daqp", damping=params.damping)
+        theirs = theirs_pin[ik.arm._order]
+        assert np.linalg.norm(ours.velocity - theirs) <= 1e-4 * np.linalg.norm(theirs), (ours.velocity, theirs)
+        checked += 1
+    assert checked >= 20
+
+
+def test_bad_input_is_a_counted_zero_command_and_bad_setup_an_error(neodavid_robot: PinocchioRobot) -> None:
+    ik = DifferentialIK(neodavid_robot)
+    q = ik.arm.home
+    for args in ((np.zeros(3), np.zeros(6)), (q, np.full(6, np.nan)), (q, np.zeros(5)), (q, [np.inf] * 6)):
+        res = ik.solve(*args)
+        assert res.mode == "bad_input" and np.all(res.velocity == 0.0)
+    assert ik.counts["bad_input"] == 4
+    with pytest.raises(ValueError, match="frame 'foot' is unknown"):
+        DifferentialIK(neodavid_robot, frame="foot")
+    with pytest.raises(ValueError, match="active joint 'knee' is unknown"):
+        DifferentialIK(neodavid_robot, active=("knee",))
+    with pytest.raises(ValueError, match="QP solver 'cplex' is unknown"):
+        DifferentialIK(neodavid_robot, dataclasses.replace(IKParams.default(), solver="cplex"))
+
+
+def _cost(ik: DifferentialIK, q: np.ndarray, twist: np.ndarray, velocity: np.ndarray) -> float:
+    """The IK's objective without the scale term (orientation, posture, damping)."""
+    p = ik.params
+    j_w = ik.arm.jacobian(q)[3:]
+    pull = p.posture_gain * (ik.posture - q)
+    return float(
+        p.orientation_weight * np.sum((j_w @ velocity - twist[3:]) ** 2)
+        + p.posture_weight * np.sum((velocity - pull) ** 2)
+        + p.damping * np.sum(velocity**2)
+    )
+
+
+def test_other_solvers_reach_the_same_optimum(neodavid_robot: PinocchioRobot, rng: np.random.Generator) -> None:
+    """quadprog (active set, like DAQP) gives the same command to rounding; OSQP (ADMM) the
+    same objective to its tolerance, when it converges (else a counted fallback)."""
+    reference = DifferentialIK(neodavid_robot)
+    quadprog = DifferentialIK(neodavid_robot, dataclasses.replace(IKParams.default(), solver="qpsolvers:quadprog"))
+    osqp = DifferentialIK(neodavid_robot, dataclasses.replace(IKParams.default(), solver="osqp"))
+    span = reference.arm.upper - reference.arm.lower
+    compared = 0
+    for _ in range(100):
+        q = rng.uniform(reference.arm.lower + 0.1 * span, reference.arm.upper - 0.1 * span)
+        twist = rng.normal(size=6) * 0.3
+        a, b, c = reference.solve(q, twist), quadprog.solve(q, twist), osqp.solve(q, twist)
+        if a.scale != 1.0:  # s < 1 can sit on a degenerate vertex
+            continue
+        compared += 1
+        assert np.allclose(a.velocity, b.velocity, atol=1e-6 * (1 + np.abs(a.velocity).max())), (a, b)
+        if c.mode != "fallback":
+            assert c.translation_error <= 1e-6 + (1 - c.scale) * np.linalg.norm(twist[:3])
+            assert _cost(osqp, q, twist, c.velocity) <= _cost(reference, q, twist, a.velocity) + 1e-3
+    assert compared > 30

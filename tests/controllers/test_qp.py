@@ -1,0 +1,49 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fingerflow.controllers.qp import SOLVERS, make_solver
+
+
+def _problem(rng: np.random.Generator, n: int = 6) -> tuple[np.ndarray, ...]:
+    m = rng.normal(size=(n, n))
+    P = m @ m.T + np.eye(n)
+    c = rng.normal(size=n)
+    A = rng.normal(size=(3, n))
+    b = rng.normal(size=3) * 0.1
+    return P, c, A, b
+
+
+@pytest.mark.parametrize("name", SOLVERS)
+def test_matches_the_kkt_solution_when_no_bound_is_active(name: str, rng: np.random.Generator) -> None:
+    P, c, A, b = _problem(rng)
+    n = len(c)
+    kkt = np.block([[P, A.T], [A, np.zeros((3, 3))]])
+    expected = np.linalg.solve(kkt, np.concatenate([-c, b]))[:n]
+    big = np.full(n, 1e3)
+    solver = make_solver(name, n, 3)
+    x = solver.solve(P, c, A, b, -big, big)
+    assert x is not None
+    tolerance = 1e-9 if solver.exact else 1e-3  # ADMM and interior-point solvers stop at a tolerance
+    assert np.allclose(x, expected, atol=tolerance * (1 + np.abs(expected).max()))
+
+
+@pytest.mark.parametrize("name", SOLVERS)
+def test_bounds_hold_and_infeasible_is_none(name: str, rng: np.random.Generator) -> None:
+    P, c, A, b = _problem(rng)
+    n = len(c)
+    solver = make_solver(name, n, 3)
+    lb, ub = np.full(n, -0.01), np.full(n, 0.01)
+    x = solver.solve(P, c, A, b * 0.01, lb, ub)
+    tolerance = 1e-9 if solver.exact else 1e-3  # ADMM and interior-point solvers stop at a tolerance
+    if x is not None:
+        assert np.all(x >= lb - tolerance) and np.all(x <= ub + tolerance)
+    # A x = b far outside what the box allows
+    assert solver.solve(P, c, A, np.full(3, 100.0), lb, ub) is None
+
+
+def test_unknown_solver_names_the_known_ones() -> None:
+    with pytest.raises(ValueError, match="QP solver 'gurobi' is unknown; known: daqp, osqp"):
+        make_solver("gurobi", 3, 1)
+    with pytest.raises(ValueError, match="qpsolvers offers"):
+        make_solver("qpsolvers:nope", 3, 1)
