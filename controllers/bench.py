@@ -63,6 +63,7 @@ def bench_ik(robot_name: str = "neodavid", calls: int = 1000, repeats: int = 3, 
         configuration = pink.Configuration(model, data, q_pin)
         target = configuration.get_transform_frame_to_world(frame) * pin.exp6(pin.Motion(twist * base.dt))
         pink_inputs.append((q_pin, target))
+
     def control_loop(ik: DifferentialIK) -> tuple[list[float], float]:
         times, worst = [], 0.0
         for _ in range(repeats):

@@ -73,8 +73,11 @@ class OsqpSolver:
     ) -> FloatArray | None:
         self._a[: self.m] = A
         ax = self._a.ravel(order="F")[self._a_mask]
-        self._solver.update(q=c, l=np.concatenate([b, lb]), u=np.concatenate([b, ub]), Px=P[self._p_index], Ax=ax)
-        result = self._solver.solve(raise_error=False)
+        try:
+            self._solver.update(q=c, l=np.concatenate([b, lb]), u=np.concatenate([b, ub]), Px=P[self._p_index], Ax=ax)
+            result = self._solver.solve(raise_error=False)
+        except Exception:  # a solver's own failure must not leave the control loop
+            return None
         if result.info.status_val != self._solved or result.x is None:
             return None
         x: FloatArray = np.asarray(result.x, dtype=np.float64)
