@@ -15,10 +15,13 @@ joint gets exactly zero. With ``J = [J_v; J_ω]`` the Jacobian of ``{H}`` in its
 subject to the joint limits over one control period, ``q_min + m ≤ q + q̇ dt ≤ q_max - m``
 (a joint already inside the margin may stay, not go deeper), and ``|q̇| ≤ q̇_max``: one QP in
 ``[q̇; s]`` per tick. Its mode is ``exact`` (``s = 1``, no limit active), ``limited``
-(``s = 1``, some limit active) or ``scaled`` (``s < 1``). If the solver fails, the command is
-damped least squares scaled into the limits (``fallback``). :meth:`DifferentialIK.solve` never
-raises: bad input gives a zero command (``bad_input``); every mode is counted in
-:attr:`DifferentialIK.counts`.
+(``s = 1``, some limit active) or ``scaled`` (``s < 1``). A limit can block the flow's
+direction outright (``s`` near 0: the hand would stall against it); below ``s_min`` the IK
+also solves the *soft* QP, translation weighted ``w_t = 10³`` instead of exact, and takes it
+if it makes more progress along ``v`` (mode ``soft``: the hand slides along the limit). If
+the solver fails, the command is damped least squares scaled into the limits (``fallback``).
+:meth:`DifferentialIK.solve` never raises: bad input gives a zero command (``bad_input``);
+every mode is counted in :attr:`DifferentialIK.counts`.
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ from fingerflow.robots.pinocchio_model import PinocchioRobot
 
 from fingerflow._checks import FloatArray
 
+TRANSLATION_WEIGHT = 1e3  # w_t of the soft QP
 SCALE_WEIGHT = 1e4  # w_s: the translation's scale s outweighs any orientation or posture cost
 
 
@@ -44,7 +48,7 @@ class IKResult:
 
     Attributes:
         velocity: ``q̇`` of the active joints [rad/s].
-        mode: ``exact``, ``limited``, ``scaled``, ``fallback`` or ``bad_input`` (module docstring).
+        mode: ``exact``, ``limited``, ``scaled``, ``soft``, ``fallback`` or ``bad_input`` (module docstring).
         scale: ``s``, the share of the translation tracked (1 in modes exact and limited).
         jacobian, twist: what it solved for (for the errors below).
     """
@@ -168,6 +172,8 @@ class DifferentialIK:
             raise ValueError(f"posture must be {n} finite joint values, got {posture!r}")
         self.solver_name = self.params.solver
         self._qp: QPSolver = make_solver(self.params.solver, n + 1, 3)
+        self._soft: QPSolver = make_solver(self.params.solver, n, 0)
+        self._no_rows, self._no_values = np.zeros((0, n)), np.zeros(0)
         p = self.params
         self._reg2 = 2.0 * (p.posture_weight + p.damping) * np.eye(n)
         self._hess = np.zeros((n + 1, n + 1))
@@ -221,6 +227,15 @@ class DifferentialIK:
             velocity, scale = self._finish(x, j_v, v)
             active = (velocity <= lower + 1e-12).any() or (velocity >= upper - 1e-12).any()
             mode = "scaled" if scale < 1.0 else "limited" if active else "exact"
+        if scale < self.params.scale_min or velocity is None:
+            # the flow's direction is (nearly) blocked: slide along the limits instead
+            soft_hess = hess[:n, :n] + (2.0 * TRANSLATION_WEIGHT) * (j_v.T @ j_v)
+            soft_grad = grad[:n] - (2.0 * TRANSLATION_WEIGHT) * (j_v.T @ v)
+            y = self._soft.solve(soft_hess, soft_grad, self._no_rows, self._no_values, lower, upper)
+            progress = float(v @ (j_v @ y)) if y is not None and y.shape == (n,) else -math.inf
+            if velocity is None or progress > (scale + 1e-6) * float(v @ v):
+                velocity, mode = y, "soft"
+                scale = progress / max(float(v @ v), 1e-300)
         if velocity is None or not np.isfinite(velocity).all():
             mode, scale = "fallback", float("nan")
             damped = jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(6), twist)

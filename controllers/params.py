@@ -30,6 +30,7 @@ class IKParams:
     limit_margin: float = 0.02
     velocity_scale: float = 1.0
     singular_value_min: float = 1e-4
+    scale_min: float = 0.05
 
     @staticmethod
     def default() -> IKParams:
@@ -55,6 +56,7 @@ class IKParams:
             limit_margin=f.number("limit_margin", 0.02, minimum=0.0),
             velocity_scale=f.number("velocity_scale", 1.0, minimum=0.0, exclusive=True, maximum=1.0),
             singular_value_min=f.number("singular_value_min", 1e-4, minimum=0.0, exclusive=True),
+            scale_min=f.number("scale_min", 0.05, minimum=0.0, maximum=1.0),
         )
         f.done()
         return params

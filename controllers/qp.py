@@ -130,7 +130,8 @@ class QpsolversSolver:
         self, P: FloatArray, c: FloatArray, A: FloatArray, b: FloatArray, lb: FloatArray, ub: FloatArray
     ) -> FloatArray | None:
         try:
-            x = qpsolvers.solve_qp(P, c, A=A, b=b, lb=lb, ub=ub, solver=self._solver)
+            rows = A if len(A) else None
+            x = qpsolvers.solve_qp(P, c, A=rows, b=b if len(A) else None, lb=lb, ub=ub, solver=self._solver)
         except Exception:  # a solver's own failure must not leave the control loop
             return None
         if x is None:

@@ -61,6 +61,8 @@ def test_the_posture_task_stays_out_of_the_translation(
         q = rng.uniform(with_posture.arm.lower + 0.2 * span, with_posture.arm.upper - 0.2 * span)
         twist = rng.normal(size=6) * 0.05
         a, b = with_posture.solve(q, twist), without.solve(q, twist)
+        if a.scale != 1.0 or b.scale != 1.0:  # a velocity limit scales the translation
+            continue
         j_v = a.jacobian[:3]
         assert np.linalg.norm(j_v @ a.velocity - j_v @ b.velocity) < 1e-6
         # closer to the posture task's velocity K_p (q_pref - q) than without it
@@ -140,7 +142,26 @@ def test_other_solvers_reach_the_same_optimum(neodavid_robot: PinocchioRobot, rn
             continue
         compared += 1
         assert np.allclose(a.velocity, b.velocity, atol=1e-6 * (1 + np.abs(a.velocity).max())), (a, b)
-        if c.mode != "fallback":
+        if c.mode in ("exact", "limited", "scaled"):
             assert c.translation_error <= 1e-6 + (1 - c.scale) * np.linalg.norm(twist[:3])
             assert _cost(osqp, q, twist, c.velocity) <= _cost(reference, q, twist, a.velocity) + 1e-3
     assert compared > 30
+
+
+def test_a_limit_that_blocks_the_flow_makes_the_hand_slide_along_it(
+    neodavid_robot: PinocchioRobot, rng: np.random.Generator
+) -> None:
+    """Where the exact direction is (nearly) blocked, the soft QP still makes progress along v."""
+    ik = DifferentialIK(neodavid_robot)
+    strict = DifferentialIK(neodavid_robot, dataclasses.replace(IKParams.default(), scale_min=0.0))
+    slid = 0
+    for _ in range(2000):
+        q = np.where(rng.random(ik.n) < 0.5, ik.arm.lower, ik.arm.upper)
+        twist = np.r_[rng.normal(size=3) * 0.3, np.zeros(3)]
+        blocked, res = strict.solve(q, twist), ik.solve(q, twist)
+        if blocked.scale < 0.05:
+            v, j_v = twist[:3], res.jacobian[:3]
+            progress, stalled = v @ (j_v @ res.velocity), v @ (j_v @ blocked.velocity)
+            assert progress >= stalled - 1e-9
+            slid += progress > stalled + 1e-3 * (v @ v)
+    assert slid > 10
