@@ -108,6 +108,18 @@ class Plant:
         out[:3, 3] = self.data.xpos[body]
         return out
 
+    def sees(self, body: str, frame: str = "camera") -> bool:
+        """Whether the line of sight from a frame (the head camera) to a body's centre meets
+        that body first (``mj_ray`` over all geoms but the camera's own)."""
+        target = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, body)
+        if target < 0:
+            raise ValueError(f"body {body!r} is not in the plant")
+        eye = self.frame_pose(frame)[:3, 3]
+        direction = self.data.xpos[target] - eye
+        geom = np.array([-1], dtype=np.int32)
+        distance = mujoco.mj_ray(self.model, self.data, eye, direction, None, 1, self.index.frames[frame], geom)
+        return bool(distance >= 0 and int(self.model.geom_bodyid[geom[0]]) == target)
+
     def contact_torques(self) -> FloatArray:
         """``τ_ext``: the generalised force of all contacts on each joint (full order) [N m],
         ``Jᵀ f`` over the contact constraints (what the paper's finger torque estimate sees)."""

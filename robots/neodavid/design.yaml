@@ -17,7 +17,7 @@ head:
   radius: 0.10
   mass: 3.5
 camera:                          # frame C: z optical axis, x image right, y image down
-  position: [0.09, 0.0, 1.62]    # [m] in W
+  position: [0.105, 0.0, 1.62]   # [m] in W, just outside the head sphere
   pitch_deg: 40.0                # optical axis below the horizontal
 
 shoulder: [0.0, -0.20, 1.38]     # centre of the three shoulder axes [m] in W

@@ -79,7 +79,7 @@
   <joint name="camera_joint" type="fixed">
     <parent link="head" />
     <child link="camera" />
-    <origin xyz="0.09 0 0.02" rpy="-2.26892803 0 -1.57079633" />
+    <origin xyz="0.105 0 0.02" rpy="-2.26892803 0 -1.57079633" />
   </joint>
   <link name="shoulder_link_1">
     <inertial>

@@ -1,0 +1,101 @@
+"""Trial results: one JSON line per finished trial, appended as each trial ends, and the
+summary of a run.
+
+The file is the run's memory: a row is written and flushed to disk as soon as its trial
+finishes, so a run that is killed loses only the trials still running, and a rerun skips
+every trial already in the file. A line cut short by the kill is dropped on reopening (its
+trial runs again). Rows are kept in trial order when read, whatever order they finished in.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+SUCCESS = "success"
+
+
+def wilson_interval(successes: int, trials: int, z: float = 1.959964) -> tuple[float, float]:
+    """95 % Wilson score interval of a success rate (sound for rates near 0 or 1)."""
+    if trials == 0:
+        return 0.0, 1.0
+    p = successes / trials
+    centre = (p + z * z / (2 * trials)) / (1 + z * z / trials)
+    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / (1 + z * z / trials)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+class ResultsFile:
+    """Append-only JSON-lines file of trial rows, each with a unique integer ``trial``."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._rows: dict[int, dict[str, Any]] = {}
+        if self.path.exists():
+            self._load()
+
+    def _load(self) -> None:
+        text = self.path.read_bytes()
+        keep = 0
+        for line in text.splitlines(keepends=True):
+            if not line.endswith(b"\n"):
+                break  # cut short by a kill: drop it
+            try:
+                row = json.loads(line)
+            except json.JSONDecodeError:
+                break
+            self._rows.setdefault(int(row["trial"]), row)
+            keep += len(line)
+        if keep < len(text):
+            with self.path.open("r+b") as file:
+                file.truncate(keep)
+
+    @property
+    def done(self) -> set[int]:
+        """Trials already in the file."""
+        return set(self._rows)
+
+    def rows(self) -> list[dict[str, Any]]:
+        """All rows, in trial order."""
+        return [self._rows[k] for k in sorted(self._rows)]
+
+    def append(self, row: dict[str, Any]) -> None:
+        """Write one finished trial (a second row for the same trial is ignored)."""
+        trial = int(row["trial"])
+        if trial in self._rows:
+            return
+        line = json.dumps(row, sort_keys=True) + "\n"
+        with self.path.open("a") as file:
+            file.write(line)
+            file.flush()
+            os.fsync(file.fileno())
+        self._rows[trial] = row
+
+
+def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Success rate with its 95 % interval, by start region and failure class.
+
+    Rows need ``outcome`` (``success`` or a failure class) and may have ``region``.
+    """
+    trials = len(rows)
+    successes = sum(1 for r in rows if r["outcome"] == SUCCESS)
+    low, high = wilson_interval(successes, trials)
+    by_region: dict[str, dict[str, Any]] = {}
+    for region in sorted({str(r.get("region", "all")) for r in rows}):
+        chosen = [r for r in rows if str(r.get("region", "all")) == region]
+        wins = sum(1 for r in chosen if r["outcome"] == SUCCESS)
+        by_region[region] = {"trials": len(chosen), "successes": wins, "success_rate": wins / len(chosen)}
+    failures = Counter(str(r["outcome"]) for r in rows if r["outcome"] != SUCCESS)
+    return {
+        "trials": trials,
+        "successes": successes,
+        "success_rate": successes / trials if trials else 0.0,
+        "ci95": [low, high],
+        "by_region": by_region,
+        "failures": dict(sorted(failures.items())),
+    }

@@ -1,0 +1,141 @@
+"""A simulated visual tracker (the paper's M3T on an eye-to-hand RGB-D camera, Sec. 2, 6).
+
+It samples the object's true pose in the camera frame ``{C}`` at ``rate_hz`` (30 Hz in the
+paper), adds position and orientation noise, drops a sample with probability ``dropout``
+or when the line of sight from the camera to the object is blocked (``occluded``), and
+delivers each sample ``latency`` seconds after it was taken. The controller sees only
+:meth:`Tracker.estimate`: the newest delivered measurement, held while it is younger than
+``hold_time``; after that the track is *lost* (the loop stops the arm until it returns),
+as the paper's loop would. Every drop, occlusion and loss is counted.
+
+Time is the simulation's; randomness comes from the generator handed in, so a trial is
+reproducible from its seed.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from fingerflow._checks import FloatArray
+from fingerflow._yaml import Fields
+
+
+@dataclass(frozen=True)
+class TrackerParams:
+    """The tracker model. rate_hz [Hz]; latency [s]; position_noise [m] (σ per axis);
+    orientation_noise_deg [deg] (σ of the angle of a random-axis rotation); dropout (share of
+    samples lost); hold_time [s] (how long the last estimate is used before the track counts
+    as lost); occlusion (whether the line of sight is tested)."""
+
+    rate_hz: float = 30.0
+    latency: float = 0.033
+    position_noise: float = 0.002
+    orientation_noise_deg: float = 1.0
+    dropout: float = 0.0
+    hold_time: float = 0.3
+    occlusion: bool = True
+
+    @staticmethod
+    def from_dict(data: Any, where: str = "tracker") -> TrackerParams:
+        f = Fields(data, where)
+        params = TrackerParams(
+            rate_hz=f.number("rate_hz", 30.0, minimum=0.0, exclusive=True),
+            latency=f.number("latency", 0.033, minimum=0.0),
+            position_noise=f.number("position_noise", 0.002, minimum=0.0),
+            orientation_noise_deg=f.number("orientation_noise_deg", 1.0, minimum=0.0),
+            dropout=f.number("dropout", 0.0, minimum=0.0, maximum=1.0),
+            hold_time=f.number("hold_time", 0.3, minimum=0.0),
+            occlusion=f.flag("occlusion", True),
+        )
+        f.done()
+        return params
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """What the controller gets: ``pose`` (4×4, object in ``{C}``) or ``None`` if the track is
+    lost; ``age`` [s] since that measurement was taken; ``status`` fresh | held | lost."""
+
+    pose: FloatArray | None
+    age: float
+    status: str
+
+
+@dataclass
+class TrackerCounts:
+    samples: int = 0
+    dropped: int = 0
+    occluded: int = 0
+    lost_ticks: int = 0  # control ticks spent without a usable estimate
+    losses: int = 0  # times the track went from usable to lost
+
+
+def _random_rotation(rng: np.random.Generator, sigma: float) -> FloatArray:
+    """A rotation about a uniform random axis by an angle drawn from N(0, σ) [rad]."""
+    axis = rng.normal(size=3)
+    axis /= np.linalg.norm(axis)
+    angle = rng.normal() * sigma
+    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    out: FloatArray = np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
+    return out
+
+
+@dataclass
+class Tracker:
+    """Feed :meth:`observe` the true pose each tick; read :meth:`estimate`."""
+
+    params: TrackerParams
+    rng: np.random.Generator
+    occluded: Callable[[], bool] | None = None  # the line-of-sight test, if any
+    counts: TrackerCounts = field(default_factory=TrackerCounts)
+
+    def __post_init__(self) -> None:
+        self._period = 1.0 / self.params.rate_hz
+        self._next_sample = 0.0
+        self._pending: deque[tuple[float, FloatArray]] = deque()  # (taken at, pose)
+        self._latest: tuple[float, FloatArray] | None = None
+        self._was_usable = False
+
+    def observe(self, t: float, true_pose_in_camera: FloatArray) -> None:
+        """Advance to time ``t`` [s]; take a sample if one is due (object pose in ``{C}``)."""
+        p = self.params
+        while t + 1e-12 >= self._next_sample:
+            taken = t  # the pose seen is the one at this tick
+            self._next_sample += self._period
+            self.counts.samples += 1
+            if p.dropout and self.rng.random() < p.dropout:
+                self.counts.dropped += 1
+                continue
+            if p.occlusion and self.occluded is not None and self.occluded():
+                self.counts.occluded += 1
+                continue
+            pose = np.array(true_pose_in_camera, dtype=np.float64)
+            pose[:3, 3] += self.rng.normal(size=3) * p.position_noise
+            pose[:3, :3] = _random_rotation(self.rng, math.radians(p.orientation_noise_deg)) @ pose[:3, :3]
+            self._pending.append((taken, pose))
+        while self._pending and self._pending[0][0] + p.latency <= t + 1e-12:
+            self._latest = self._pending.popleft()
+
+    def estimate(self, t: float) -> Estimate:
+        """The newest delivered measurement at ``t`` [s], or a lost track."""
+        if self._latest is None:
+            usable, age, pose = False, math.inf, None
+        else:
+            taken, pose = self._latest
+            age = t - taken
+            usable = age <= self.params.latency + self._period + self.params.hold_time
+        if not usable:
+            self.counts.lost_ticks += 1
+            if self._was_usable:
+                self.counts.losses += 1
+            self._was_usable = False
+            return Estimate(None, age, "lost")
+        self._was_usable = True
+        status = "fresh" if age <= self.params.latency + self._period else "held"
+        return Estimate(pose, age, status)

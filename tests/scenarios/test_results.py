@@ -1,0 +1,47 @@
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from fingerflow.scenarios.results import ResultsFile, summarise, wilson_interval
+
+
+def test_rows_survive_a_reopen_and_a_cut_line_is_dropped(tmp_path: Path) -> None:
+    path = tmp_path / "run" / "results.jsonl"
+    results = ResultsFile(path)
+    for trial in (2, 0, 1):  # finished out of order
+        results.append({"trial": trial, "outcome": "success"})
+    results.append({"trial": 1, "outcome": "timeout"})  # a duplicate is ignored
+    with path.open("a") as file:
+        file.write('{"trial": 3, "outc')  # killed mid-write
+    again = ResultsFile(path)
+    assert again.done == {0, 1, 2}
+    assert [r["trial"] for r in again.rows()] == [0, 1, 2]
+    assert again.rows()[1]["outcome"] == "success"
+    again.append({"trial": 3, "outcome": "dropped"})
+    assert ResultsFile(path).done == {0, 1, 2, 3}
+    assert path.read_text().count("\n") == 4
+
+
+def test_summary_counts_regions_and_failures() -> None:
+    rows = [
+        {"trial": 0, "outcome": "success", "region": "palmar"},
+        {"trial": 1, "outcome": "success", "region": "dorsal"},
+        {"trial": 2, "outcome": "knocked_away", "region": "dorsal"},
+        {"trial": 3, "outcome": "timeout", "region": "dorsal"},
+    ]
+    summary = summarise(rows)
+    assert summary["trials"] == 4 and summary["successes"] == 2 and summary["success_rate"] == 0.5
+    assert summary["by_region"]["dorsal"] == {"trials": 3, "successes": 1, "success_rate": pytest.approx(1 / 3)}
+    assert summary["failures"] == {"knocked_away": 1, "timeout": 1}
+    low, high = summary["ci95"]
+    assert low < 0.5 < high
+
+
+def test_wilson_interval_matches_known_values() -> None:
+    # 293 of 294 (the paper's FF in Table 2) and 0 of 134 (PBVS dorsal)
+    low, high = wilson_interval(293, 294)
+    assert low == pytest.approx(0.981, abs=1e-3) and high == pytest.approx(0.9994, abs=1e-3)
+    low, high = wilson_interval(0, 134)
+    assert low == 0.0 and high == pytest.approx(0.0279, abs=1e-3)
+    assert wilson_interval(0, 0) == (0.0, 1.0)

@@ -1,0 +1,86 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fingerflow.robots.plant import Plant
+from fingerflow.robots.scene import Bottle, Scene
+from fingerflow.robots.spec import load_spec
+from fingerflow.scenarios.tracker import Tracker, TrackerParams
+
+from fingerflow._yaml import ConfigError
+
+
+def _pose(x: float) -> np.ndarray:
+    pose = np.eye(4)
+    pose[0, 3] = x
+    return pose
+
+
+def test_samples_at_the_rate_and_delivers_after_the_latency() -> None:
+    params = TrackerParams(rate_hz=30.0, latency=0.05, position_noise=0.0, orientation_noise_deg=0.0)
+    tracker = Tracker(params, np.random.default_rng(0))
+    dt, seen = 0.001, []
+    for k in range(1001):
+        t = k * dt
+        tracker.observe(t, _pose(t))  # the object moves at 1 m/s along x
+        est = tracker.estimate(t)
+        if est.pose is not None:
+            seen.append((t, est.pose[0, 3], est.age))
+    assert tracker.counts.samples == 31  # t = 0, 1/30, ..., 1 s
+    first_t, first_x, _ = seen[0]
+    assert first_t == pytest.approx(0.05) and first_x == 0.0  # the sample of t = 0, 50 ms late
+    ages = np.array([age for *_, age in seen])
+    assert ages.min() >= 0.05 - 1e-9 and ages.max() <= 0.05 + 1 / 30 + 1e-9
+    lag = np.array([t - x for t, x, _ in seen])  # how far behind the truth the estimate is
+    assert np.allclose(lag, ages)
+
+
+def test_noise_has_the_given_spread(rng: np.random.Generator) -> None:
+    params = TrackerParams(rate_hz=1000.0, latency=0.0, position_noise=0.003, orientation_noise_deg=2.0)
+    tracker = Tracker(params, rng)
+    errors, angles = [], []
+    for k in range(4000):
+        tracker.observe(k * 0.001, np.eye(4))
+        est = tracker.estimate(k * 0.001)
+        assert est.pose is not None
+        errors.append(est.pose[:3, 3])
+        angles.append(np.arccos(np.clip((np.trace(est.pose[:3, :3]) - 1) / 2, -1, 1)))
+    assert np.std(errors, axis=0) == pytest.approx([0.003] * 3, rel=0.1)
+    assert np.sqrt(np.mean(np.square(angles))) == pytest.approx(np.radians(2.0), rel=0.1)
+
+
+def test_dropouts_and_occlusion_hold_then_lose_the_track() -> None:
+    params = TrackerParams(latency=0.0, hold_time=0.2, position_noise=0.0, orientation_noise_deg=0.0)
+    blocked = {"now": False}
+    tracker = Tracker(params, np.random.default_rng(0), occluded=lambda: blocked["now"])
+    statuses = []
+    for k in range(1500):
+        t = k * 0.001
+        blocked["now"] = 0.5 <= t < 1.0  # the arm hides the object for half a second
+        tracker.observe(t, np.eye(4))
+        statuses.append(tracker.estimate(t).status)
+    assert set(statuses[100:500]) == {"fresh"}
+    assert "held" in statuses[500:700] and statuses[800] == "lost"  # held for hold_time, then lost
+    assert statuses[1100] == "fresh"  # back once the line of sight is free
+    assert tracker.counts.occluded == 15 and tracker.counts.losses == 1 and tracker.counts.lost_ticks > 0
+    lossy = Tracker(TrackerParams(dropout=0.5), np.random.default_rng(1))
+    for k in range(3000):
+        lossy.observe(k * 0.001, np.eye(4))
+    assert lossy.counts.dropped == pytest.approx(0.5 * lossy.counts.samples, rel=0.2)
+
+
+def test_the_head_camera_sees_a_bottle_unless_something_is_in_between() -> None:
+    spec = load_spec("neodavid")
+    plant = Plant(spec, Scene(bottle=Bottle(position=(0.9, -0.4, 1.0))))
+    assert plant.sees("bottle")
+    camera = plant.frame_pose("camera")[:3, 3]
+    behind_hand = plant.frame_pose("hand")[:3, 3] + 0.6 * (plant.frame_pose("hand")[:3, 3] - camera)
+    hidden = Plant(spec, Scene(bottle=Bottle(position=tuple(behind_hand))))
+    assert not hidden.sees("bottle")
+
+
+def test_bad_tracker_fields_are_named() -> None:
+    with pytest.raises(ConfigError, match=r"tracker.rate_hz: must be > 0"):
+        TrackerParams.from_dict({"rate_hz": 0})
+    with pytest.raises(ConfigError, match=r"tracker.dropout: must be <= 1"):
+        TrackerParams.from_dict({"dropout": 2})
