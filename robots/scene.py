@@ -91,10 +91,12 @@ class Bottle:
 
 @dataclass(frozen=True)
 class Scene:
-    """Table and bottle, each optional."""
+    """Table and bottle, each optional. ``holder``: a simulated human hand, a mocap body
+    ``holder`` that holds the bottle through a soft weld (equality ``hold``) until released."""
 
     table: Table | None = None
     bottle: Bottle | None = None
+    holder: bool = False
 
 
 def _quat(rotation: FloatArray) -> FloatArray:
@@ -142,6 +144,20 @@ def add_scene(spec: mujoco.MjSpec, scene: Scene) -> None:
             mass=0,
             density=0,
         )
+        if scene.holder:
+            holder = world.add_body(name="holder", mocap=True, pos=list(b.position), quat=list(_quat(b.orientation)))
+            holder.add_geom(
+                type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                size=[0.04, 0, 0],
+                rgba=[0.9, 0.7, 0.6, 0.5],
+                contype=0,
+                conaffinity=0,
+            )
+            hold = spec.add_equality(name="hold", type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY)
+            hold.name1, hold.name2 = "holder", "bottle"
+            # anchor 0, relative pose identity (the holder starts at the bottle's pose), torquescale 1
+            hold.data = [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0]
+            hold.solref = [0.02, 1.0]  # soft: a human grip, not a rigid clamp
         if b.rope_anchor is not None:
             top = np.asarray(b.orientation) @ np.array([0, 0, b.height / 2]) + np.asarray(b.position)
             length = b.rope_length if b.rope_length is not None else float(np.linalg.norm(top - b.rope_anchor))

@@ -78,6 +78,7 @@ class RobotSpec:
         home_arm: active arm joints at home [rad]; home_fingers: finger joints at home [rad].
         plant: MuJoCo plant settings.
         package_dirs: folders that ``package://`` mesh paths resolve against.
+        folder: the robot's folder (its ``robot.yaml``); finger_flow_file: its Finger Flow file.
     """
 
     name: str
@@ -94,6 +95,8 @@ class RobotSpec:
     home_fingers: FloatArray
     plant: PlantSettings
     package_dirs: tuple[Path, ...] = ()
+    folder: Path = ROBOTS_DIR
+    finger_flow_file: Path = ROBOTS_DIR
 
     @property
     def finger_joints(self) -> tuple[str, ...]:
@@ -282,4 +285,6 @@ def spec_from_dict(data: Any, base: Path) -> RobotSpec:
         home_fingers=home_fingers,
         plant=plant,
         package_dirs=package_dirs,
+        folder=base,
+        finger_flow_file=base / ff_raw,
     )

@@ -1,0 +1,224 @@
+"""Scenario files: what a run simulates, validated on load; every error names the field.
+
+    kind: roly_poly             # tabletop | swinging_bottle | handover | roly_poly
+    robot: neodavid
+    trials: 50
+    seed: 0
+    duration: 8.0               # [s] of simulated time per trial
+    output: results/roly_poly   # relative to the scenario file
+    controller:
+      kind: ff                  # ff | pbvs | open_loop_ff
+      rate_hz: 1000
+      ik: {solver: daqp}        # any field of controllers/ik.yaml
+      finger_flow: {}           # any Finger Flow field over the robot's (the paper's by default)
+    object: {radius: 0.025, height: 0.3, mass: 0.5, friction: 0.8, com_offset: 0.0}
+    tracker: {rate_hz: 30}      # any field of the tracker model
+    sequence: {}                # any field of controllers/sequence.yaml
+    setup: {...}                # the kind's own parameters (see ``SETUPS``)
+
+Everything but ``kind`` has a default; ``setup`` takes only its kind's fields.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+from fingerflow.controllers.params import HERE as CONTROLLERS_DIR
+from fingerflow.controllers.params import IKParams, SequenceParams
+from fingerflow.robots.scene import Bottle
+from fingerflow.robots.spec import RobotSpec, load_spec
+from fingerflow.scenarios.tracker import TrackerParams
+
+from fingerflow._yaml import ConfigError, Fields, load_mapping
+from fingerflow.params import FingerFlowParams
+
+KINDS = ("tabletop", "swinging_bottle", "handover", "roly_poly")
+CONTROLLERS = ("ff", "pbvs", "open_loop_ff")
+
+# Each kind's set-up fields and defaults (lengths in m, speeds in m/s, times in s).
+SETUPS: dict[str, dict[str, Any]] = {
+    "tabletop": {
+        "table_heights": [0.9, 1.0, 1.1],  # Sec. 6.1
+        "grid": 9,  # 9 x 9 positions on the table
+        "grid_span": 0.3,  # half-width of the grid [m]
+        "table_centre": [0.45, 0.05],  # [m] in the world, in reach of the right arm
+        "start_distance": [0.25, 0.45],  # hand-object distance at the start [m]
+    },
+    "swinging_bottle": {
+        "rope_length": 0.5,  # [m]
+        "max_speed": 0.8,  # disturbances keep the bottle below this speed [m/s]
+        "push_interval": [0.5, 1.5],  # time between pushes [s]
+        "start_distance": [0.3, 0.45],
+    },
+    "handover": {
+        "mode": "cooperative",  # cooperative | adversarial
+        "release_delay": 0.2,  # the human lets go this long after the grasp is confirmed [s]
+        "evasion_speed": 0.3,  # adversarial moves [m/s]
+        "start_distance": [0.3, 0.45],
+    },
+    "roly_poly": {
+        "side": "both",  # palmar | dorsal | both (the hand's side facing the object at the start)
+        "initial_speed": [0.1, 0.4],  # horizontal speed given to the cylinder [m/s]
+        "start_distance": [0.25, 0.4],
+        "table_height": 0.95,
+    },
+}
+
+# The object of each kind unless the file says otherwise: the paper's ketchup bottle; the
+# simulation study's roly-poly is a bottle with its centre of mass near the base.
+OBJECT_DEFAULTS: dict[str, dict[str, float]] = {
+    "roly_poly": {"radius": 0.03, "height": 0.2, "mass": 0.4, "friction": 0.8, "com_offset": -0.075},
+}
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    kind: str
+    rate_hz: float
+    ik: IKParams
+    finger_flow: FingerFlowParams
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated scenario file (see the module docstring)."""
+
+    name: str
+    kind: str
+    robot: RobotSpec
+    trials: int
+    seed: int
+    duration: float
+    output: Path
+    controller: ControllerSpec
+    bottle: Bottle  # the object's shape and mass (its pose is set per trial)
+    tracker: TrackerParams
+    sequence: SequenceParams
+    setup: dict[str, Any]
+
+    def with_trials(self, trials: int | None = None, seed: int | None = None, output: Path | None = None) -> Scenario:
+        from dataclasses import replace
+
+        return replace(
+            self,
+            trials=self.trials if trials is None else trials,
+            seed=self.seed if seed is None else seed,
+            output=self.output if output is None else output,
+        )
+
+
+def _whole(f: Fields, key: str, default: int, minimum: int) -> int:
+    value = f.number(key, default, minimum=minimum)
+    if value != int(value):
+        raise ConfigError(f"{f.where(key)}: must be a whole number, got {value!r}")
+    return int(value)
+
+
+def _setup(kind: str, data: Any) -> dict[str, Any]:
+    defaults = SETUPS[kind]
+    f = Fields(data if data is not None else {}, "setup")
+    out: dict[str, Any] = {}
+    for key, default in defaults.items():
+        if isinstance(default, str):
+            choices = {"mode": ("cooperative", "adversarial"), "side": ("palmar", "dorsal", "both")}[key]
+            out[key] = f.text(key, choices, default)
+        elif isinstance(default, list):
+            out[key] = [float(v) for v in f.vector(key, len(default), default)]
+            if key in ("start_distance", "push_interval", "initial_speed") and not 0 <= out[key][0] <= out[key][1]:
+                raise ConfigError(f"setup.{key}: must be [low, high] with 0 <= low <= high, got {out[key]}")
+        elif isinstance(default, int):
+            out[key] = _whole(f, key, default, 1)
+        else:
+            out[key] = f.number(key, default, minimum=0.0)
+    f.done()
+    return out
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file."""
+    file = Path(path)
+    return scenario_from_dict(load_mapping(file), file.parent, file.stem)
+
+
+def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenario:
+    f = Fields(data, "")
+    kind = f.text("kind", KINDS)
+    robot = load_spec(f.text("robot", ("neodavid", "allegro_xarm7"), "neodavid"))
+
+    c = Fields(f.raw("controller", {}), "controller")
+    ik = IKParams.from_dict({**_yaml_file(CONTROLLERS_DIR / "ik.yaml"), **_mapping(c, "ik")}, "controller.ik")
+    overrides = _mapping(c, "finger_flow")
+    finger_flow = robot.finger_flow
+    if overrides:  # over the robot's own file, itself over the paper's values
+        finger_flow = FingerFlowParams.from_dict({**_yaml_file(robot.finger_flow_file), **overrides}, base=robot.folder)
+    controller = ControllerSpec(
+        kind=c.text("kind", CONTROLLERS, "ff"),
+        rate_hz=c.number("rate_hz", 1000.0, minimum=1.0, maximum=10000.0),
+        ik=ik,
+        finger_flow=finger_flow,
+    )
+    c.done()
+    plant_rate = 1.0 / robot.plant.timestep
+    ratio = plant_rate / controller.rate_hz
+    if abs(ratio - round(ratio)) > 1e-9:
+        raise ConfigError(
+            f"controller.rate_hz: the plant steps at {plant_rate:g} Hz, so the rate must divide it, "
+            f"got {controller.rate_hz:g}"
+        )
+
+    o = Fields(f.raw("object", {}), "object")
+    defaults = {"radius": 0.025, "height": 0.3, "mass": 0.5, "friction": 0.8, "com_offset": 0.0}
+    defaults.update(OBJECT_DEFAULTS.get(kind, {}))
+    values = {
+        key: o.number(key, default, minimum=None if key == "com_offset" else 0.0, exclusive=key != "com_offset")
+        for key, default in defaults.items()
+    }
+    o.done()
+    try:
+        bottle = Bottle(
+            radius=values["radius"],
+            height=values["height"],
+            mass=values["mass"],
+            friction=values["friction"],
+            com_offset=values["com_offset"],
+        )
+    except ValueError as error:
+        raise ConfigError(f"object: {error}") from error
+
+    tracker = TrackerParams.from_dict(f.raw("tracker", {}))
+    n_arm = len(robot.arm_active)
+    # Table D.10's postures are neoDavid's 5 arm joints; another arm states its own
+    base_sequence = _yaml_file(CONTROLLERS_DIR / "sequence.yaml") if n_arm == 5 else {}
+    sequence = SequenceParams.from_dict({**base_sequence, **_mapping(f, "sequence")}, n_arm)
+    output = base / str(f.raw("output", f"results/{name}"))
+    scenario = Scenario(
+        name=name,
+        kind=kind,
+        robot=robot,
+        trials=_whole(f, "trials", 20, 1),
+        seed=_whole(f, "seed", 0, 0),
+        duration=f.number("duration", 8.0, minimum=0.0, exclusive=True),
+        output=output,
+        controller=controller,
+        bottle=bottle,
+        tracker=tracker,
+        sequence=sequence,
+        setup=_setup(kind, f.raw("setup", None)),
+    )
+    f.done()
+    return scenario
+
+
+def _mapping(f: Fields, key: str) -> dict[str, Any]:
+    raw = f.raw(key, {})
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{f.where(key)}: must be a mapping, got {raw!r}")
+    return dict(raw)
+
+
+def _yaml_file(path: Path) -> dict[str, Any]:
+    data = yaml.safe_load(path.read_text()) or {}
+    return dict(data)

@@ -1,0 +1,352 @@
+"""One trial: a scenario's set-up drawn from the trial's seed, the closed loop, the outcome.
+
+The loop (every control tick, ``rate_hz``; the plant steps at its own timestep in between):
+plant → encoders and finger torques; tracker (object pose in ``{C}``, 30 Hz, latency, noise,
+occlusion) → object pose in ``{H}`` from the *estimate* and the hand pose of the *measured*
+joints through Pinocchio → the controller (FF, PBVS or open-loop FF) → the QP IK → the grasp
+sequence (confirmation, pour) → the plant's servos. While the track is lost the arm stops
+and the fingers hold.
+
+A trial ends when the pour is over (or ``duration`` passes without a confirmed grasp). Its
+outcome is ``success`` (confirmed, and the object still in the hand when the pour ends) or
+the first failure that applies: ``dropped`` (confirmed, then lost during the pour),
+``finger_collision`` (the hand touched the object before caging it, ``ε < 0.5``, and no
+grasp followed), ``knocked_away`` (the object fell over or left the table), ``lost_tracking``
+(more than a second without a usable estimate), ``timeout``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from fingerflow.controllers.baselines import PBVS, OpenLoopFF
+from fingerflow.controllers.ik import DifferentialIK
+from fingerflow.controllers.sequence import GraspSequence, Phase
+from fingerflow.robots.pinocchio_model import PinocchioRobot
+from fingerflow.robots.plant import Plant
+from fingerflow.robots.scene import Bottle, Scene, Table
+from fingerflow.scenarios.spec import Scenario
+from fingerflow.scenarios.tracker import Tracker
+
+from fingerflow._checks import FloatArray
+from fingerflow.controller import FingerFlow, StepResult
+
+CAGED = 0.5  # ε above which the object counts as in the hand cage
+HELD_DISTANCE = 0.08  # [m] object centre to x* at the end of the pour for a held grasp
+RECORD_RATE = 100.0  # [Hz] of the saved trajectory
+
+
+@dataclass
+class Setup:
+    """A trial's drawn start: the arm (active joints), the scene, the start side."""
+
+    q_arm: FloatArray
+    scene: Scene
+    region: str  # palmar | dorsal
+    bottle_velocity: FloatArray  # initial linear velocity of the object [m/s]
+    pushes: list[tuple[float, FloatArray]]  # (time [s], velocity change [m/s]) of disturbances
+    holder_path: list[tuple[float, FloatArray]]  # (time, holder position) waypoints (handover)
+
+
+def _rng(scenario: Scenario, trial: int) -> np.random.Generator:
+    return np.random.default_rng([scenario.seed, trial])
+
+
+def _hand_pose(robot: PinocchioRobot, q_active: FloatArray) -> FloatArray:
+    q = robot.spec.home()
+    q[: len(q_active)] = q_active
+    return robot.frame_pose(q, "hand")
+
+
+def _object_in_world(hand: FloatArray, x_hand: FloatArray) -> FloatArray:
+    out: FloatArray = hand[:3, :3] @ x_hand + hand[:3, 3]
+    return out
+
+
+def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int = 400) -> Setup:
+    """Draw the trial's start; resample until the object is in view, clear of the hand and
+    on the requested side. Raises ``ValueError`` if no such start is found."""
+    rng = _rng(scenario, trial)
+    spec, setup, b = robot.spec, scenario.setup, scenario.bottle
+    lim = robot.limits()
+    n = len(spec.arm_active)
+    lo, hi = lim.lower[:n], lim.upper[:n]
+    home = spec.home()[:n]
+    attractor = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
+    for _ in range(tries):
+        q = np.clip(home + rng.uniform(-0.5, 0.5, n) * 0.6 * (hi - lo) / 2, lo, hi)
+        hand = _hand_pose(robot, q)
+        side = setup.get("side", "both")
+        if side == "both":
+            side = "palmar" if rng.random() < 0.5 else "dorsal"
+        direction = rng.normal(size=3)
+        direction /= np.linalg.norm(direction)
+        if (direction[2] > 0) != (side == "palmar"):
+            direction[2] = -direction[2]
+        low, high = setup["start_distance"]
+        x_hand = attractor + direction * rng.uniform(low, high)
+        centre = _object_in_world(hand, x_hand)
+        upright = np.eye(3)
+        table, velocity = None, np.zeros(3)
+        pushes: list[tuple[float, FloatArray]] = []
+        path: list[tuple[float, FloatArray]] = []
+        scene_kwargs: dict[str, Any] = {}
+        if scenario.kind in ("tabletop", "roly_poly"):
+            if scenario.kind == "tabletop":
+                heights = setup["table_heights"]
+                height = float(heights[trial % len(heights)])
+                cells = setup["grid"]
+                span = setup["grid_span"]
+                i, j = rng.integers(cells), rng.integers(cells)
+                grid = np.linspace(-span, span, cells)
+                cx, cy = setup["table_centre"]
+                centre = np.array([cx + grid[i], cy + grid[j], height + b.height / 2])
+                table = Table(position=(float(cx), float(cy)), height=height)
+                x_hand = hand[:3, :3].T @ (centre - hand[:3, 3])
+                if not low <= float(np.linalg.norm(x_hand - attractor)) <= high:
+                    continue
+                side = "palmar" if x_hand[2] > 0 else "dorsal"
+            else:
+                height = float(centre[2] - b.height / 2)
+                table = Table(position=(float(centre[0]), float(centre[1])), height=height)
+                angle = rng.uniform(0, 2 * np.pi)
+                speed = rng.uniform(*setup["initial_speed"])
+                velocity = speed * np.array([math.cos(angle), math.sin(angle), 0.0])
+            if not 0.6 < table.height < 1.3:
+                continue
+            bottle = Bottle(
+                position=tuple(centre + np.array([0, 0, 1e-4])),
+                radius=b.radius,
+                height=b.height,
+                mass=b.mass,
+                friction=b.friction,
+                com_offset=b.com_offset,
+            )
+        else:
+            bottle_kw: dict[str, Any] = {}
+            if scenario.kind == "swinging_bottle":
+                top = centre + np.array([0, 0, b.height / 2])
+                anchor = top + np.array([*rng.normal(size=2) * 0.1, setup["rope_length"]])
+                bottle_kw = {"rope_anchor": tuple(anchor), "rope_length": float(np.linalg.norm(anchor - top))}
+                t = 0.0
+                while t < scenario.duration:
+                    t += rng.uniform(*setup["push_interval"])
+                    kick = rng.normal(size=3) * np.array([1.0, 1.0, 0.2])
+                    pushes.append((t, kick / np.linalg.norm(kick) * rng.uniform(0.2, 1.0) * setup["max_speed"]))
+            else:  # handover: the human brings the bottle toward the hand, or evades it
+                scene_kwargs["holder"] = True
+                goal = _object_in_world(hand, attractor + np.array([0.0, 0.0, 0.08]))
+                speed = 0.15 if setup["mode"] == "cooperative" else setup["evasion_speed"]
+                t, here = 0.0, centre.copy()
+                while t < scenario.duration:
+                    if setup["mode"] == "cooperative":
+                        target = goal + rng.normal(size=3) * 0.01
+                    else:
+                        target = goal + rng.normal(size=3) * 0.12
+                    t += max(0.3, float(np.linalg.norm(target - here)) / speed)
+                    path.append((t, target))
+                    here = target
+            if not 0.7 < centre[2] < 1.5:
+                continue
+            bottle = Bottle(
+                position=tuple(centre),
+                orientation=upright,
+                radius=b.radius,
+                height=b.height,
+                mass=b.mass,
+                friction=b.friction,
+                com_offset=b.com_offset,
+                **bottle_kw,
+            )
+        scene = Scene(table=table, bottle=bottle, **scene_kwargs)
+        if not _clear_start(spec, scene, q):
+            continue
+        return Setup(q, scene, side, velocity, pushes, path)
+    raise ValueError(f"scenario {scenario.name!r}, trial {trial}: found no start in view and clear of the hand")
+
+
+def _clear_start(spec: Any, scene: Scene, q_arm: FloatArray) -> bool:
+    plant = Plant(spec, scene)
+    q = spec.home()
+    q[: len(q_arm)] = q_arm
+    plant.reset(q)
+    for c in plant.data.contact[: plant.data.ncon]:
+        bodies = {plant.model.body(plant.model.geom_bodyid[g]).name for g in (c.geom1, c.geom2)}
+        if not bodies <= {"bottle", "table"} and c.dist < 0.01:
+            return False
+    return plant.sees("bottle")
+
+
+def _controller(scenario: Scenario, ff: FingerFlow, x: FloatArray, rotation: FloatArray) -> Any:
+    kind = scenario.controller.kind
+    if kind == "pbvs":
+        return PBVS(ff)
+    if kind == "open_loop_ff":
+        return OpenLoopFF(ff, x, rotation, duration=scenario.duration, dt=1.0 / scenario.controller.rate_hz)
+    return ff
+
+
+def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None) -> dict[str, Any]:
+    """Run one trial; return its results row (and save its trajectory if a folder is given)."""
+    wall = time.perf_counter()
+    spec = scenario.robot
+    robot = PinocchioRobot(spec)
+    setup = draw_setup(scenario, trial, robot)
+    rng = _rng(scenario, trial + 1_000_003)
+    plant = Plant(spec, setup.scene)
+    q0 = spec.home()
+    q0[: len(setup.q_arm)] = setup.q_arm
+    plant.reset(q0)
+    bottle_id = plant.model.body("bottle").id
+    dof = plant.model.jnt_dofadr[plant.model.joint("bottle_free").id]
+    plant.data.qvel[dof : dof + 3] = setup.bottle_velocity
+    ff = FingerFlow(scenario.controller.finger_flow)
+    ik = DifferentialIK(robot, scenario.controller.ik)
+    tracker = Tracker(scenario.tracker, rng, occluded=lambda: not plant.sees("bottle"))
+    sequence = GraspSequence(scenario.sequence, ff.params.hand_cage)
+    n_arm, n_active = len(spec.arm_joints), len(spec.arm_active)
+    per_tick = round(1.0 / (scenario.controller.rate_hz * plant.timestep))
+    dt = per_tick * plant.timestep
+    camera = plant.frame_pose("camera")
+    controller: Any = None
+    fingers = ff.params.hand_cage.copy()
+    pushes, path = list(setup.pushes), list(setup.holder_path)
+    start_height = float(plant.body_pose("bottle")[2, 3])
+    peak_speed, touched_before_cage, confirmed_at = 0.0, False, None
+    distance_at_confirm, spin_at_contact, spin_at_confirm = math.nan, None, math.nan
+    lost_time, released = 0.0, False
+    fell = False
+    record: dict[str, list[Any]] = {k: [] for k in ("t", "q", "object", "hand", "x", "phase")}
+    next_record, end = 0.0, scenario.duration
+    holder = 0
+    hold_pos = np.array(setup.scene.bottle.position) if setup.scene.bottle else np.zeros(3)
+    while plant.time < end - 1e-9:
+        t = plant.time
+        truth = plant.body_pose("bottle")
+        speed = float(np.linalg.norm(plant.data.qvel[dof : dof + 3]))
+        peak_speed = max(peak_speed, speed)
+        tracker.observe(t, np.linalg.inv(camera) @ truth)
+        estimate = tracker.estimate(t)
+        q = plant.q()
+        hand = robot.frame_pose(q, "hand")
+        x_true = hand[:3, :3].T @ (truth[:3, 3] - hand[:3, 3])
+        if estimate.pose is None:
+            lost_time += dt
+            arm_velocity = np.zeros(n_active)
+            out: StepResult | None = None
+        else:
+            seen = camera @ estimate.pose
+            x = hand[:3, :3].T @ (seen[:3, 3] - hand[:3, 3])
+            rotation = hand[:3, :3].T @ seen[:3, :3]
+            if controller is None:
+                controller = _controller(scenario, ff, x, rotation)
+            if isinstance(controller, OpenLoopFF):
+                out = controller.step(t)
+            else:
+                out = controller.step(x, rotation, q[n_arm:])
+            arm_velocity = ik.solve(q[:n_active], out.hand_twist).velocity
+            fingers = np.asarray(out.finger_targets)
+        torques = plant.finger_torques()
+        command = sequence.update(t, q[:n_active], torques, arm_velocity, fingers)
+        closing = out.closing if out is not None else 0.0
+        if sequence.phase is Phase.APPROACH and closing < CAGED and _touching(plant, bottle_id):
+            touched_before_cage = True
+        if spin_at_contact is None and np.any(np.abs(torques) > 0):
+            spin_at_contact = _spin(truth)
+        if confirmed_at is None and sequence.phase is not Phase.APPROACH:
+            confirmed_at = t
+            distance_at_confirm = float(np.linalg.norm(x_true - ff.attractor))
+            spin_at_confirm = _spin(truth)
+            end = min(end, t) + scenario.sequence.pour_time + 1e-6
+        if scenario.kind == "handover":
+            if confirmed_at is not None and not released and t >= confirmed_at + scenario.setup["release_delay"]:
+                plant.data.eq_active[0] = 0
+                released = True
+            while path and path[0][0] <= t:
+                hold_pos = path.pop(0)[1]
+            current = plant.data.mocap_pos[holder]
+            plant.data.mocap_pos[holder] = current + np.clip(hold_pos - current, -0.3 * dt, 0.3 * dt)
+        while pushes and pushes[0][0] <= t:
+            plant.data.qvel[dof : dof + 3] += pushes.pop(0)[1] if speed < scenario.setup.get("max_speed", 1.0) else 0.0
+        if scenario.kind in ("tabletop", "roly_poly") and truth[2, 2] < math.cos(math.radians(60)):
+            fell = True
+        plant.step(command.arm_velocity, command.finger_targets, steps=per_tick)
+        if trajectory_dir is not None and t >= next_record:
+            next_record += 1.0 / RECORD_RATE
+            record["t"].append(t)
+            record["q"].append(q)
+            record["object"].append(truth)
+            record["hand"].append(hand)
+            record["x"].append(x_true)
+            record["phase"].append(sequence.phase.value)
+    final = plant.body_pose("bottle")
+    hand = robot.frame_pose(plant.q(), "hand")
+    x_end = hand[:3, :3].T @ (final[:3, 3] - hand[:3, 3])
+    held = confirmed_at is not None and float(np.linalg.norm(x_end - ff.attractor)) < HELD_DISTANCE
+    if held:
+        outcome = "success"
+    elif confirmed_at is not None:
+        outcome = "dropped"
+    elif touched_before_cage:
+        outcome = "finger_collision"
+    elif fell or float(final[2, 3]) < start_height - 0.1:
+        outcome = "knocked_away"
+    elif lost_time > 1.0:
+        outcome = "lost_tracking"
+    else:
+        outcome = "timeout"
+    in_cage = "rolled" if abs(_angle(spin_at_confirm - (spin_at_contact or 0.0))) > math.radians(30) else "slid"
+    if trajectory_dir is not None:
+        trajectory_dir.mkdir(parents=True, exist_ok=True)
+        arrays: dict[str, Any] = {k: np.asarray(v) for k, v in record.items()}
+        arrays["joint_names"] = np.array(spec.full_joints)
+        np.savez_compressed(trajectory_dir / f"trial_{trial:05d}.npz", **arrays)
+    simulated = plant.time
+    return {
+        "trial": trial,
+        "outcome": outcome,
+        "region": setup.region,
+        "time_to_grasp": confirmed_at,
+        "object_peak_speed": peak_speed,
+        "distance_at_confirmation": None if confirmed_at is None else distance_at_confirm,
+        "in_cage": None if confirmed_at is None else in_cage,
+        "ik_fallbacks": int(ik.counts["fallback"]),
+        "ik_soft": int(ik.counts["soft"]),
+        "tracker_lost_s": lost_time,
+        "tracker_occluded": tracker.counts.occluded,
+        "start_x": [float(v) for v in hand_start_x(setup, robot, scenario)],
+        "simulated_s": simulated,
+        "wall_s": time.perf_counter() - wall,
+    }
+
+
+def hand_start_x(setup: Setup, robot: PinocchioRobot, scenario: Scenario) -> FloatArray:
+    """The object's start position in the start hand frame [m]."""
+    hand = _hand_pose(robot, setup.q_arm)
+    assert setup.scene.bottle is not None
+    out: FloatArray = hand[:3, :3].T @ (np.asarray(setup.scene.bottle.position) - hand[:3, 3])
+    return out
+
+
+def _touching(plant: Plant, body: int) -> bool:
+    hand = set(plant.index.hand_bodies)
+    for c in plant.data.contact[: plant.data.ncon]:
+        a, b = int(plant.model.geom_bodyid[c.geom1]), int(plant.model.geom_bodyid[c.geom2])
+        if (a == body and b in hand) or (b == body and a in hand):
+            return True
+    return False
+
+
+def _spin(pose: FloatArray) -> float:
+    """The object's rotation about its own axis (its x axis's heading in the plane normal to z)."""
+    x_axis = pose[:3, 0]
+    return float(math.atan2(x_axis[1], x_axis[0]))
+
+
+def _angle(a: float) -> float:
+    return float((a + math.pi) % (2 * math.pi) - math.pi) if math.isfinite(a) else 0.0
