@@ -40,6 +40,11 @@ class Plant:
                 for a in self.index.arm_actuators[: self._n_active]
             ]
         )
+        # the robot's bodies: everything below the world that is not the scene's
+        scene_bodies = {"table", "bottle", "holder"}
+        self._robot_bodies = {
+            b for b in range(1, self.model.nbody) if self.model.body(self.model.body_rootid[b]).name not in scene_bodies
+        }
         self.reset(robot.home())
 
     @property
@@ -121,9 +126,18 @@ class Plant:
         return bool(distance >= 0 and int(self.model.geom_bodyid[geom[0]]) == target)
 
     def contact_torques(self) -> FloatArray:
-        """``τ_ext``: the generalised force of all contacts on each joint (full order) [N m],
-        ``Jᵀ f`` over the contact constraints (what the paper's finger torque estimate sees)."""
-        forces = np.where(np.isin(self.data.efc_type, _CONTACT_TYPES), self.data.efc_force, 0.0)
+        """``τ_ext``: the generalised force on each joint (full order) [N m] of the contacts
+        with the world outside the robot, ``Jᵀ f`` over those contact constraints (what the
+        paper's external torque estimate sees); the robot touching itself is internal."""
+        data = self.data
+        contact = np.isin(data.efc_type, _CONTACT_TYPES)
+        forces = np.where(contact, data.efc_force, 0.0)
+        if contact.any():
+            robot = self._robot_bodies
+            for row in np.flatnonzero(contact):
+                c = data.contact[data.efc_id[row]]
+                if self.model.geom_bodyid[c.geom1] in robot and self.model.geom_bodyid[c.geom2] in robot:
+                    forces[row] = 0.0
         result = np.zeros(self.model.nv)
         if forces.size:
             mujoco.mj_mulJacTVec(self.model, self.data, result, forces)

@@ -106,9 +106,11 @@ def _quat(rotation: FloatArray) -> FloatArray:
 
 
 def add_scene(spec: mujoco.MjSpec, scene: Scene) -> None:
-    """Add the scene's bodies to a MuJoCo spec: ``table`` (static) and ``bottle`` (free body
-    named ``bottle`` with a free joint ``bottle_free``; a hung one gets the tendon ``rope``)."""
+    """Add the scene's bodies to a MuJoCo spec: the ``floor`` (z = 0), ``table`` (static) and
+    ``bottle`` (free body named ``bottle`` with a free joint ``bottle_free``; a hung one gets
+    the tendon ``rope``)."""
     world = spec.worldbody
+    world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[5, 5, 0.1], rgba=[0.5, 0.5, 0.5, 1])
     if scene.table is not None:
         t = scene.table
         x, y = t.position

@@ -5,7 +5,7 @@
     trials: 50
     seed: 0
     duration: 8.0               # [s] of simulated time per trial
-    output: results/roly_poly   # relative to the scenario file
+    output: results/roly_poly   # relative to the working directory
     controller:
       kind: ff                  # ff | pbvs | open_loop_ff
       rate_hz: 1000
@@ -36,6 +36,8 @@ from fingerflow._yaml import ConfigError, Fields, load_mapping
 from fingerflow.params import FingerFlowParams
 
 KINDS = ("tabletop", "swinging_bottle", "handover", "roly_poly")
+HERE = Path(__file__).resolve().parent
+SHIPPED = {kind: HERE / f"{kind}.yaml" for kind in KINDS}  # one scenario file per kind
 CONTROLLERS = ("ff", "pbvs", "open_loop_ff")
 
 # Each kind's set-up fields and defaults (lengths in m, speeds in m/s, times in s).
@@ -193,7 +195,7 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
     # Table D.10's postures are neoDavid's 5 arm joints; another arm states its own
     base_sequence = _yaml_file(CONTROLLERS_DIR / "sequence.yaml") if n_arm == 5 else {}
     sequence = SequenceParams.from_dict({**base_sequence, **_mapping(f, "sequence")}, n_arm)
-    output = base / str(f.raw("output", f"results/{name}"))
+    output = Path(str(f.raw("output", f"results/{name}")))
     scenario = Scenario(
         name=name,
         kind=kind,

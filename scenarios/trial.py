@@ -68,10 +68,24 @@ def _object_in_world(hand: FloatArray, x_hand: FloatArray) -> FloatArray:
     return out
 
 
+def arm_reach(robot: PinocchioRobot, samples: int = 2000) -> tuple[FloatArray, float]:
+    """The first active joint's position and the farthest the hand frame gets from it [m]."""
+    rng = np.random.default_rng(0)
+    lim = robot.limits()
+    joint = robot.full.model.getJointId(robot.spec.arm_active[0])
+    reach, origin = 0.0, np.zeros(3)
+    for q in rng.uniform(lim.lower, lim.upper, (samples, robot.nq_full)):
+        robot.forward(q)
+        origin = robot.full.data.oMi[joint].translation.copy()
+        reach = max(reach, float(np.linalg.norm(robot.pose("hand")[:3, 3] - origin)))
+    return origin, reach
+
+
 def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int = 400) -> Setup:
-    """Draw the trial's start; resample until the object is in view, clear of the hand and
-    on the requested side. Raises ``ValueError`` if no such start is found."""
+    """Draw the trial's start; resample until the object is within the arm's reach, in view,
+    clear of the hand and on the requested side. Raises ``ValueError`` if none is found."""
     rng = _rng(scenario, trial)
+    shoulder, reach = arm_reach(robot)
     spec, setup, b = robot.spec, scenario.setup, scenario.bottle
     lim = robot.limits()
     n = len(spec.arm_active)
@@ -113,6 +127,8 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
                 side = "palmar" if x_hand[2] > 0 else "dorsal"
             else:
                 height = float(centre[2] - b.height / 2)
+                if not 0.6 < height < 1.3:
+                    continue
                 table = Table(position=(float(centre[0]), float(centre[1])), height=height)
                 angle = rng.uniform(0, 2 * np.pi)
                 speed = rng.uniform(*setup["initial_speed"])
@@ -163,11 +179,16 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
                 com_offset=b.com_offset,
                 **bottle_kw,
             )
+        if float(np.linalg.norm(np.asarray(bottle.position) - shoulder)) > reach:
+            continue
         scene = Scene(table=table, bottle=bottle, **scene_kwargs)
         if not _clear_start(spec, scene, q):
             continue
         return Setup(q, scene, side, velocity, pushes, path)
-    raise ValueError(f"scenario {scenario.name!r}, trial {trial}: found no start in view and clear of the hand")
+    raise ValueError(
+        f"scenario {scenario.name!r}, trial {trial}: found no start within the arm's reach ({reach:.2f} m), "
+        "in view and clear of the hand (check setup.start_distance)"
+    )
 
 
 def _clear_start(spec: Any, scene: Scene, q_arm: FloatArray) -> bool:

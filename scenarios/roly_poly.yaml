@@ -1,0 +1,12 @@
+# The simulation study (Sec. 6.4, Table 2): a cylinder with its centre of mass near its base
+# rocks on a table after a random horizontal push; the hand starts around it, palmar or dorsal.
+kind: roly_poly
+robot: neodavid
+trials: 50
+seed: 0
+duration: 6.0
+output: results/roly_poly
+controller: {kind: ff, rate_hz: 1000}
+object: {radius: 0.03, height: 0.2, mass: 0.4, com_offset: -0.075}
+tracker: {rate_hz: 30, latency: 0.033}
+setup: {side: both, initial_speed: [0.1, 0.4]}

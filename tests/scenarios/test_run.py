@@ -1,0 +1,95 @@
+"""Running a scenario: parallel = serial, a killed run resumes with every trial once."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import yaml
+from fingerflow.scenarios.results import ResultsFile
+from fingerflow.scenarios.run import run_scenario
+from fingerflow.scenarios.spec import SHIPPED, load_scenario
+
+from fingerflow.cli import main
+
+SHORT = {"duration": 0.4}
+
+
+def _scenario_file(tmp_path: Path, kind: str = "roly_poly", **changes: object) -> Path:
+    data = yaml.safe_load(SHIPPED[kind].read_text())
+    data.update(SHORT, **changes)
+    path = tmp_path / f"{kind}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def _rows(folder: Path) -> list[dict[str, object]]:
+    rows = ResultsFile(folder / "results.jsonl").rows()
+    for row in rows:
+        row.pop("wall_s")
+    return rows
+
+
+def test_every_shipped_scenario_loads() -> None:
+    for kind, path in SHIPPED.items():
+        assert load_scenario(path).kind == kind
+
+
+def test_parallel_workers_give_the_same_rows_as_one(tmp_path: Path) -> None:
+    scenario = load_scenario(_scenario_file(tmp_path))
+    one = scenario.with_trials(trials=4, output=tmp_path / "one")
+    two = scenario.with_trials(trials=4, output=tmp_path / "two")
+    run_scenario(one, workers=1, progress=False)
+    run_scenario(two, workers=2, progress=False)
+    assert _rows(tmp_path / "one") == _rows(tmp_path / "two")
+    assert [r["trial"] for r in _rows(tmp_path / "one")] == [0, 1, 2, 3]
+
+
+def test_a_killed_run_resumes_with_every_trial_once(tmp_path: Path) -> None:
+    path = _scenario_file(tmp_path, output=str(tmp_path / "killed"))
+    command = [sys.executable, "-m", "fingerflow.cli", "run", str(path), "--trials", "6", "--no-progress"]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    results = tmp_path / "killed" / "results.jsonl"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and (not results.exists() or results.read_text().count("\n") < 2):
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    before = results.read_text().count("\n")
+    assert 2 <= before < 6
+    assert main(["run", str(path), "--trials", "6", "--no-progress"]) == 0
+    rows = _rows(tmp_path / "killed")
+    assert [r["trial"] for r in rows] == list(range(6))
+    fresh = load_scenario(path).with_trials(trials=6, output=tmp_path / "fresh")
+    run_scenario(fresh, progress=False)
+    assert rows == _rows(tmp_path / "fresh")
+
+
+def test_run_prints_the_summary_as_json(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    path = _scenario_file(tmp_path, "tabletop", output=str(tmp_path / "out"))
+    assert main(["run", str(path), "--trials", "2", "--json", "--no-progress"]) == 0
+    summary = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    for key in ("trials", "successes", "success_rate", "ci95", "by_region", "failures", "realtime_factor"):
+        assert key in summary
+    assert summary["trials"] == 2 and (tmp_path / "out" / "summary.json").exists()
+    assert (tmp_path / "out" / "outcomes.png").stat().st_size > 1000
+    assert (tmp_path / "out" / "distance.png").stat().st_size > 1000
+
+
+def test_a_bad_scenario_fails_before_any_trial(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    path = _scenario_file(tmp_path, object={"mass": -1.0}, output=str(tmp_path / "bad"))
+    assert main(["run", str(path)]) == 2
+    assert "object.mass" in capsys.readouterr().err
+    assert not (tmp_path / "bad").exists()
+
+
+def test_an_object_out_of_reach_fails_before_any_trial(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    path = _scenario_file(tmp_path, setup={"start_distance": [3.0, 4.0]}, output=str(tmp_path / "far"))
+    assert main(["run", str(path)]) == 2
+    assert "found no start within the arm's reach" in capsys.readouterr().err
+    assert not (tmp_path / "far" / "results.jsonl").exists() or not (tmp_path / "far" / "results.jsonl").read_text()
