@@ -3,7 +3,9 @@ its encoders, finger torques and frame poses.
 
 One :meth:`Plant.step` applies the arm's joint-velocity reference ``q̇_{a,r}`` (Eq. (22)) to
 the integrated-velocity servos and the finger targets ``q_{f,r}`` (Eq. (32)) to the finger
-position servos, then advances the physics by one timestep.
+position servos, then advances the physics by one timestep. The integrated reference is
+kept within ``MAX_REFERENCE_LEAD`` of the joint (anti-windup): an arm blocked by a collision
+pushes with a bounded force instead of winding its reference up to the joint limit.
 """
 
 from __future__ import annotations
@@ -15,6 +17,8 @@ from fingerflow.robots.scene import Scene
 from fingerflow.robots.spec import RobotSpec
 
 from fingerflow._checks import FloatArray, as_array
+
+MAX_REFERENCE_LEAD = 0.05  # [rad] the arm servos' integrated reference stays this close to q
 
 _CONTACT_TYPES = (
     mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS,
@@ -93,6 +97,10 @@ class Plant:
         ctrl[self.index.arm_actuators[: self._n_active]] = np.clip(v, -self._velocity_limit, self._velocity_limit)
         ctrl[self.index.finger_actuators] = f
         mujoco.mj_step(self.model, self.data, nstep=steps)
+        # anti-windup: a blocked arm (a collision) must not integrate its reference away
+        act = self._act_of(self.index.arm_actuators)
+        q = self.data.qpos[self.index.qpos[: self._n_arm]]
+        self.data.act[act] = np.clip(self.data.act[act], q - MAX_REFERENCE_LEAD, q + MAX_REFERENCE_LEAD)
 
     def frame_pose(self, frame: str) -> FloatArray:
         """World pose (4×4) of a named frame (``hand``, ``camera``, ``<finger>_tip``)."""

@@ -31,7 +31,7 @@ shoulder_links_mass: 0.6         # each of the two links between the shoulder ax
 # elbow bends it, wrist_1 bends the palm toward its normal.
 arm_joints:
   - {name: shoulder_1, axis: [0, -1, 0], lower: -1.0,  upper: 3.0,  velocity: 2.0, effort: 150.0}
-  - {name: shoulder_2, axis: [-1, 0, 0], lower: -0.3,  upper: 1.8,  velocity: 2.0, effort: 150.0}
+  - {name: shoulder_2, axis: [-1, 0, 0], lower: 0.0,   upper: 1.8,  velocity: 2.0, effort: 150.0}  # >= 0 keeps the elbow off the torso
   - {name: shoulder_3, axis: [0, 0, 1],  lower: -1.5,  upper: 1.5,  velocity: 2.5, effort: 80.0}
   - {name: elbow,      axis: [0, -1, 0], lower: 0.0,   upper: 2.4,  velocity: 2.5, effort: 80.0}
   - {name: forearm,    axis: [0, 0, 1],  lower: -1.8,  upper: 1.8,  velocity: 3.0, effort: 20.0}

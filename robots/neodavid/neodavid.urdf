@@ -108,7 +108,7 @@
     <child link="shoulder_link_2" />
     <origin xyz="0 0 0" rpy="0 0 0" />
     <axis xyz="-1 0 0" />
-    <limit lower="-0.3" upper="1.8" velocity="2" effort="150" />
+    <limit lower="0" upper="1.8" velocity="2" effort="150" />
     <dynamics damping="0.5" friction="0" />
   </joint>
   <link name="upper_arm">
