@@ -133,18 +133,21 @@ class Plant:
         distance = mujoco.mj_ray(self.model, self.data, eye, direction, None, 1, self.index.frames[frame], geom)
         return bool(distance >= 0 and int(self.model.geom_bodyid[geom[0]]) == target)
 
-    def contact_torques(self) -> FloatArray:
+    def contact_torques(self, touching: str | None = None) -> FloatArray:
         """``τ_ext``: the generalised force on each joint (full order) [N m] of the contacts
         with the world outside the robot, ``Jᵀ f`` over those contact constraints (what the
-        paper's external torque estimate sees); the robot touching itself is internal."""
+        paper's external torque estimate sees); the robot touching itself is internal. With
+        ``touching`` (a body name), only the contacts with that body count."""
         data = self.data
         contact = np.isin(data.efc_type, _CONTACT_TYPES)
         forces = np.where(contact, data.efc_force, 0.0)
         if contact.any():
             robot = self._robot_bodies
+            only = None if touching is None else mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, touching)
             for row in np.flatnonzero(contact):
                 c = data.contact[data.efc_id[row]]
-                if self.model.geom_bodyid[c.geom1] in robot and self.model.geom_bodyid[c.geom2] in robot:
+                a, b = self.model.geom_bodyid[c.geom1], self.model.geom_bodyid[c.geom2]
+                if (a in robot and b in robot) or (only is not None and only not in (a, b)):
                     forces[row] = 0.0
         result = np.zeros(self.model.nv)
         if forces.size:
@@ -152,6 +155,6 @@ class Plant:
         out: FloatArray = result[self.index.dof]
         return out
 
-    def finger_torques(self) -> FloatArray:
+    def finger_torques(self, touching: str | None = None) -> FloatArray:
         """``τ_ext`` of the finger joints [N m] (grasp confirmation, Sec. 6)."""
-        return self.contact_torques()[self._n_arm :]
+        return self.contact_torques(touching)[self._n_arm :]

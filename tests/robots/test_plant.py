@@ -52,11 +52,13 @@ def test_no_contact_no_torque_and_a_press_is_felt(neodavid: RobotSpec) -> None:
     axis = hand[:3, :3] @ neodavid.finger_flow.desired_rotation
     pressed = Plant(neodavid, Scene(bottle=Bottle(position=tuple(where), orientation=axis)))
     pressed.model.body_gravcomp[pressed.model.body("bottle").id] = 1.0
-    felt = 0
+    felt = only_bottle = 0
     for _ in range(30):
         pressed.step(np.zeros(5), neodavid.finger_configuration("power_grasp"), steps=10)
         felt = max(felt, int(np.count_nonzero(np.abs(pressed.finger_torques()) > 1e-3)))
-    assert felt >= 3
+        only_bottle = max(only_bottle, int(np.count_nonzero(np.abs(pressed.finger_torques("bottle")) > 1e-3)))
+        assert np.all(pressed.finger_torques("table") == 0.0)  # there is no table here
+    assert felt >= 3 and only_bottle == felt
 
 
 def _hold_in_power_grasp(spec: RobotSpec, seconds: float) -> tuple[float, float]:
