@@ -58,8 +58,7 @@ def bench_ik(robot_name: str = "neodavid", calls: int = 1000, repeats: int = 3, 
     task = pink.FrameTask(frame, position_cost=1.0, orientation_cost=base.orientation_weight)
     pink_inputs = []
     for (q, _x, _r, _f), twist in zip(states, twists, strict=True):
-        q_pin = np.empty(default_ik.n)
-        q_pin[default_ik.arm._order] = q
+        q_pin = default_ik.arm.model_configuration(q)
         configuration = pink.Configuration(model, data, q_pin)
         target = configuration.get_transform_frame_to_world(frame) * pin.exp6(pin.Motion(twist * base.dt))
         pink_inputs.append((q_pin, target))

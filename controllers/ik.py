@@ -99,28 +99,45 @@ class ArmModel:
         self.lower, self.upper, self.velocity_limit = lim.lower[index], lim.upper[index], lim.velocity[index]
         self.home = spec.home()[index]
 
-    def jacobian(self, q: FloatArray) -> FloatArray:
-        """``J`` (6, n) of the frame in its own axes (``LOCAL``), columns in ``active`` order."""
+    def model_configuration(self, q: FloatArray) -> FloatArray:
+        """``q`` (``active`` order) as this Pinocchio model's configuration vector."""
         q_pin = np.empty(self.n)
         q_pin[self._order] = q
-        jac = pin.computeFrameJacobian(self.model, self.data, q_pin, self.frame, pin.LOCAL)
+        return q_pin
+
+    def active_order(self, values: FloatArray) -> FloatArray:
+        """A vector in this Pinocchio model's order (a configuration, a velocity) in ``active`` order."""
+        out: FloatArray = np.asarray(values)[self._order]
+        return out
+
+    def jacobian(self, q: FloatArray) -> FloatArray:
+        """``J`` (6, n) of the frame in its own axes (``LOCAL``), columns in ``active`` order."""
+        jac = pin.computeFrameJacobian(self.model, self.data, self.model_configuration(q), self.frame, pin.LOCAL)
         out: FloatArray = jac[:, self._order]
         return out
 
-    def pose(self, q: FloatArray) -> FloatArray:
-        q_pin = np.empty(self.n)
-        q_pin[self._order] = q
-        pin.framesForwardKinematics(self.model, self.data, q_pin)
-        out: FloatArray = self.data.oMf[self.frame].homogeneous.copy()
-        return out
+
+Box = tuple[FloatArray, FloatArray, FloatArray, FloatArray]  # -q̇_max, q̇_max, q_min + m, q_max - m
+
+
+def limit_box(arm: ArmModel, params: IKParams) -> Box:
+    vmax = arm.velocity_limit * params.velocity_scale
+    return -vmax, vmax, arm.lower + params.limit_margin, arm.upper - params.limit_margin
+
+
+def bounds_into(box: Box, q: FloatArray, rate: float, lower: FloatArray, upper: FloatArray) -> None:
+    """Box on ``q̇`` at ``q``, written into ``lower``, ``upper``: the position limits (with the
+    margin) over one period ``1/rate`` and the velocity limits. It always holds 0: a joint
+    inside the margin may stay but not go deeper."""
+    vmin, vmax, low, high = box
+    np.maximum(vmin, np.minimum(0.0, (low - q) * rate), out=lower)
+    np.minimum(vmax, np.maximum(0.0, (high - q) * rate), out=upper)
 
 
 def velocity_bounds(arm: ArmModel, q: FloatArray, params: IKParams) -> tuple[FloatArray, FloatArray]:
-    """Box on ``q̇``: limits over ``dt`` with the margin, velocity limits; always holds 0."""
-    vmax = arm.velocity_limit * params.velocity_scale
-    m, dt = params.limit_margin, params.dt
-    lower = np.maximum(-vmax, np.minimum(0.0, (arm.lower + m - q) / dt))
-    upper = np.minimum(vmax, np.maximum(0.0, (arm.upper - m - q) / dt))
+    """The box on ``q̇`` at ``q`` (see :func:`bounds_into`)."""
+    lower, upper = np.empty(arm.n), np.empty(arm.n)
+    bounds_into(limit_box(arm, params), q, 1.0 / params.dt, lower, upper)
     return lower, upper
 
 
@@ -188,8 +205,7 @@ class DifferentialIK:
         self._upper = np.ones(n + 1)
         self._rows = np.zeros((3, n + 1))
         self._zero3 = np.zeros(3)
-        vmax = self.arm.velocity_limit * p.velocity_scale
-        self._box = (-vmax, vmax, self.arm.lower + p.limit_margin, self.arm.upper - p.limit_margin)
+        self._box = limit_box(self.arm, p)
         self.counts: Counter[str] = Counter()
 
     @property
@@ -216,11 +232,8 @@ class DifferentialIK:
         grad[:n] = self._two_rate * q - (self._two_wr * (j_w.T @ twist[3:]) + self._two_pull)
         rows[:, :n] = j_v
         rows[:, n] = -v
-        vmin, vmax, low, high = self._box
-        rate = self._rate
         lower, upper = lower_s[:n], upper_s[:n]
-        np.maximum(vmin, np.minimum(0.0, (low - q) * rate), out=lower)
-        np.minimum(vmax, np.maximum(0.0, (high - q) * rate), out=upper)
+        bounds_into(self._box, q, self._rate, lower, upper)
         velocity, scale, mode = None, float("nan"), "fallback"
         x = self._qp.solve(hess, grad, rows, self._zero3, lower_s, upper_s)
         if x is not None and x.shape == (n1,):
@@ -252,12 +265,6 @@ class DifferentialIK:
             if name in names:
                 out[names.index(name)] = result.velocity[i]
         return out
-
-    def bounds(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """The box on ``q̇`` at ``q`` (as :func:`velocity_bounds`)."""
-        vmin, vmax, low, high = self._box
-        rate = self._rate
-        return np.maximum(vmin, np.minimum(0.0, (low - q) * rate)), np.minimum(vmax, np.maximum(0.0, (high - q) * rate))
 
     def _finish(self, x: FloatArray, j_v: FloatArray, v: FloatArray) -> tuple[FloatArray, float]:
         """``(q̇, s)`` from the QP's solution, the equality made exact for inexact solvers."""

@@ -58,11 +58,6 @@ class _Chain:
         out[self.index] = q
         return out
 
-    def frame_id(self, link: str) -> int:
-        if not self.model.existFrame(link):
-            raise ValueError(f"frame {link!r} is not in the URDF")
-        return int(self.model.getFrameId(link))
-
 
 class PinocchioRobot:
     """Pinocchio models of a robot (full and reduced) with the stack's joint order.

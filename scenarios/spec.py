@@ -21,7 +21,7 @@ Everything but ``kind`` has a default; ``setup`` takes only its kind's fields.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -102,8 +102,7 @@ class Scenario:
     setup: dict[str, Any]
 
     def with_trials(self, trials: int | None = None, seed: int | None = None, output: Path | None = None) -> Scenario:
-        from dataclasses import replace
-
+        """A copy with another number of trials, seed or output folder."""
         return replace(
             self,
             trials=self.trials if trials is None else trials,

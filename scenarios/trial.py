@@ -233,7 +233,8 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
     n_arm, n_active = len(spec.arm_joints), len(spec.arm_active)
     per_tick = round(1.0 / (scenario.controller.rate_hz * plant.timestep))
     dt = per_tick * plant.timestep
-    camera = plant.frame_pose("camera")
+    camera = plant.frame_pose("camera")  # the head is fixed: {C} never moves
+    to_camera = np.linalg.inv(camera)
     controller: Any = None
     fingers = ff.params.hand_cage.copy()
     pushes, path = list(setup.pushes), list(setup.holder_path)
@@ -251,7 +252,7 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
         truth = plant.body_pose("bottle")
         speed = float(np.linalg.norm(plant.data.qvel[dof : dof + 3]))
         peak_speed = max(peak_speed, speed)
-        tracker.observe(t, np.linalg.inv(camera) @ truth)
+        tracker.observe(t, to_camera @ truth)
         estimate = tracker.estimate(t)
         q = plant.q()
         hand = robot.frame_pose(q, "hand")

@@ -88,12 +88,11 @@ def test_agrees_with_pink(xarm_robot: PinocchioRobot, rng: np.random.Generator) 
         twist = rng.normal(size=6) * 0.02
         ours = ik.solve(q, twist)
         assert ours.mode == "exact"
-        q_pin = np.empty(ik.n)
-        q_pin[ik.arm._order] = q
+        q_pin = ik.arm.model_configuration(q)
         config = pink.Configuration(ik.arm.model, ik.arm.model.createData(), q_pin)
         task.set_target(config.get_transform_frame_to_world(frame) * pin.exp6(pin.Motion(twist * params.dt)))
         theirs_pin = pink.solve_ik(config, [task], params.dt, solver="daqp", damping=params.damping)
-        theirs = theirs_pin[ik.arm._order]
+        theirs = ik.arm.active_order(theirs_pin)
         assert np.linalg.norm(ours.velocity - theirs) <= 1e-4 * np.linalg.norm(theirs), (ours.velocity, theirs)
         checked += 1
     assert checked >= 20
