@@ -14,6 +14,8 @@
     object: {radius: 0.025, height: 0.3, mass: 0.5, friction: 0.8, com_offset: 0.0}
     tracker: {rate_hz: 30}      # any field of the tracker model
     sequence: {}                # any field of controllers/sequence.yaml
+    torque_source: external     # external: every contact outside the robot (the paper's
+                                # estimate); object: only the object's (ideal sensing)
     setup: {...}                # the kind's own parameters (see ``SETUPS``)
 
 Everything but ``kind`` has a default; ``setup`` takes only its kind's fields.
@@ -100,6 +102,7 @@ class Scenario:
     tracker: TrackerParams
     sequence: SequenceParams
     setup: dict[str, Any]
+    torque_source: str = "external"
 
     def with_trials(self, trials: int | None = None, seed: int | None = None, output: Path | None = None) -> Scenario:
         """A copy with another number of trials, seed or output folder."""
@@ -208,6 +211,7 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
         tracker=tracker,
         sequence=sequence,
         setup=_setup(kind, f.raw("setup", None)),
+        torque_source=f.text("torque_source", ("external", "object"), "external"),
     )
     f.done()
     return scenario

@@ -273,7 +273,7 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
                 out = controller.step(x, rotation, q[n_arm:])
             arm_velocity = ik.solve(q[:n_active], out.hand_twist).velocity
             fingers = np.asarray(out.finger_targets)
-        torques = plant.finger_torques()
+        torques = plant.finger_torques("bottle" if scenario.torque_source == "object" else None)
         command = sequence.update(t, q[:n_active], torques, arm_velocity, fingers)
         closing = out.closing if out is not None else 0.0
         if sequence.phase is Phase.APPROACH and closing < CAGED and _touching(plant, bottle_id):
