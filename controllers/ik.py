@@ -212,16 +212,34 @@ class DifferentialIK:
     def n(self) -> int:
         return self.arm.n
 
-    def solve(self, q: FloatArray, twist: FloatArray) -> IKResult:
+    def solve(self, q: FloatArray, twist: FloatArray, point: FloatArray | None = None) -> IKResult:
         """``q̇`` for the active joints at their measured values ``q`` (n,) [rad] and the body
-        twist ``[v; ω]`` (6,) of the frame [m/s, rad/s]. Never raises."""
+        twist ``[v; ω]`` (6,) of the frame [m/s, rad/s]. Never raises.
+
+        With ``point`` (a point of the frame, in its axes [m]: the object's position ``x``), the
+        exact translation is that of the hand-fixed point there, ``v + ω × x``, with the
+        Jacobian ``J_v - [x]× J_ω``. Then the object moves relative to the hand exactly as the
+        twist says even when the arm cannot give the rotation (5 joints): with Finger Flow's
+        ``v = -f - ω × x`` (``compensate_rotation``) that is ``ẋ = f`` whatever ``ω`` turns out.
+        """
         n = self.n
         q = np.asarray(q, dtype=np.float64)
         twist = np.asarray(twist, dtype=np.float64)
-        if q.shape != (n,) or twist.shape != (6,) or not math.isfinite(float(q.sum() + twist.sum())):
+        bad = q.shape != (n,) or twist.shape != (6,) or not math.isfinite(float(q.sum() + twist.sum()))
+        if point is not None:
+            point = np.asarray(point, dtype=np.float64)
+            bad = bad or point.shape != (3,) or not math.isfinite(float(point.sum()))
+        if bad:
             self.counts["bad_input"] += 1
             return IKResult(np.zeros(n), "bad_input", float("nan"), np.zeros((6, n)), np.zeros(6))
         jac = self.arm.jacobian(q)
+        if point is not None:  # the Jacobian and the target of the hand-fixed point at x
+            x1, x2, x3 = point.tolist()
+            skew = np.array([[0.0, -x3, x2], [x3, 0.0, -x1], [-x2, x1, 0.0]])
+            jac = jac.copy()
+            jac[:3] -= skew @ jac[3:]
+            twist = twist.copy()
+            twist[:3] += np.cross(twist[3:], point)
         j_v, j_w = jac[:3], jac[3:]
         v = twist[:3]
         n1 = n + 1

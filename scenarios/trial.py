@@ -271,7 +271,7 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
                 out = controller.step(t)
             else:
                 out = controller.step(x, rotation, q[n_arm:])
-            arm_velocity = ik.solve(q[:n_active], out.hand_twist).velocity
+            arm_velocity = ik.solve(q[:n_active], out.hand_twist, point=x).velocity
             fingers = np.asarray(out.finger_targets)
         torques = plant.finger_torques("bottle" if scenario.torque_source == "object" else None)
         command = sequence.update(t, q[:n_active], torques, arm_velocity, fingers)

@@ -164,3 +164,26 @@ def test_a_limit_that_blocks_the_flow_makes_the_hand_slide_along_it(
             assert progress >= stalled - 1e-9
             slid += progress > stalled + 1e-3 * (v @ v)
     assert slid > 10
+
+
+def test_a_point_makes_the_objects_relative_motion_exact(
+    neodavid_robot: PinocchioRobot, rng: np.random.Generator
+) -> None:
+    """With the object's position x, the hand-fixed point at x moves at v + ω × x exactly, so the
+    object moves relative to the hand by -(v + ω × x) whatever rotation the 5 joints achieve."""
+    ik = DifferentialIK(neodavid_robot)
+    span = ik.arm.upper - ik.arm.lower
+    checked = 0
+    for _ in range(200):
+        q = rng.uniform(ik.arm.lower + 0.2 * span, ik.arm.upper - 0.2 * span)
+        twist, x = rng.normal(size=6) * 0.05, rng.uniform(-0.2, 0.2, 3)
+        res = ik.solve(q, twist, point=x)
+        if res.scale != 1.0:
+            continue
+        jac = ik.arm.jacobian(q)
+        v_hand, w_hand = jac[:3] @ res.velocity, jac[3:] @ res.velocity
+        achieved = v_hand + np.cross(w_hand, x)
+        assert np.allclose(achieved, twist[:3] + np.cross(twist[3:], x), atol=1e-9)
+        checked += 1
+    assert checked > 150
+    assert ik.solve(ik.arm.home, np.zeros(6), point=np.array([np.nan, 0.0, 0.0])).mode == "bad_input"
