@@ -54,7 +54,6 @@ class GraspSequence:
         self.confirmation = GraspConfirmation(p.torque_min, p.joints_min, p.hold_time)
         self._since = 0.0
         self._grip: FloatArray | None = None  # finger targets held after confirmation
-        self._last = np.zeros(0)
         self.log.append((0.0, Phase.APPROACH.value))
 
     def _enter(self, phase: Phase, t: float) -> None:

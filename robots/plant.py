@@ -44,11 +44,16 @@ class Plant:
                 for a in self.index.arm_actuators[: self._n_active]
             ]
         )
+        self._arm_act = self.model.actuator_actadr[self.index.arm_actuators]  # the servos' activations
+        self._arm_qpos = self.index.qpos[: self._n_arm]
         # the robot's bodies: everything below the world that is not the scene's
         scene_bodies = {"table", "bottle", "holder"}
-        self._robot_bodies = {
-            b for b in range(1, self.model.nbody) if self.model.body(self.model.body_rootid[b]).name not in scene_bodies
-        }
+        self._is_robot = np.array(
+            [
+                b > 0 and self.model.body(self.model.body_rootid[b]).name not in scene_bodies
+                for b in range(self.model.nbody)
+            ]
+        )
         self.reset(robot.home())
 
     @property
@@ -65,12 +70,9 @@ class Plant:
         q = as_array("q_full", q_full, (len(self.robot.full_joints),))
         mujoco.mj_resetData(self.model, self.data)
         self.data.qpos[self.index.qpos] = q
-        self.data.act[self._act_of(self.index.arm_actuators)] = q[: self._n_arm]
+        self.data.act[self._arm_act] = q[: self._n_arm]
         self.data.ctrl[self.index.finger_actuators] = q[self._n_arm :]
         mujoco.mj_forward(self.model, self.data)
-
-    def _act_of(self, actuators: np.ndarray) -> np.ndarray:
-        return np.array([self.model.actuator_actadr[a] for a in actuators])
 
     def q(self) -> FloatArray:
         """Joint encoders, full configuration [rad]."""
@@ -83,7 +85,7 @@ class Plant:
 
     def arm_reference(self) -> FloatArray:
         """The arm servos' integrated position references (active, then locked) [rad]."""
-        out: FloatArray = self.data.act[self._act_of(self.index.arm_actuators)].copy()
+        out: FloatArray = self.data.act[self._arm_act].copy()
         return out
 
     def step(self, arm_velocity: FloatArray, finger_targets: FloatArray, steps: int = 1) -> None:
@@ -98,8 +100,8 @@ class Plant:
         ctrl[self.index.finger_actuators] = f
         mujoco.mj_step(self.model, self.data, nstep=steps)
         # anti-windup: a blocked arm (a collision) must not integrate its reference away
-        act = self._act_of(self.index.arm_actuators)
-        q = self.data.qpos[self.index.qpos[: self._n_arm]]
+        act = self._arm_act
+        q = self.data.qpos[self._arm_qpos]
         self.data.act[act] = np.clip(self.data.act[act], q - MAX_REFERENCE_LEAD, q + MAX_REFERENCE_LEAD)
 
     def frame_pose(self, frame: str) -> FloatArray:
@@ -138,17 +140,18 @@ class Plant:
         with the world outside the robot, ``Jᵀ f`` over those contact constraints (what the
         paper's external torque estimate sees); the robot touching itself is internal. With
         ``touching`` (a body name), only the contacts with that body count."""
-        data = self.data
+        data, model = self.data, self.model
         contact = np.isin(data.efc_type, _CONTACT_TYPES)
         forces = np.where(contact, data.efc_force, 0.0)
         if contact.any():
-            robot = self._robot_bodies
-            only = None if touching is None else mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, touching)
-            for row in np.flatnonzero(contact):
-                c = data.contact[data.efc_id[row]]
-                a, b = self.model.geom_bodyid[c.geom1], self.model.geom_bodyid[c.geom2]
-                if (a in robot and b in robot) or (only is not None and only not in (a, b)):
-                    forces[row] = 0.0
+            rows = np.flatnonzero(contact)
+            ids = data.efc_id[rows]
+            a, b = model.geom_bodyid[data.contact.geom1[ids]], model.geom_bodyid[data.contact.geom2[ids]]
+            internal = self._is_robot[a] & self._is_robot[b]
+            if touching is not None:
+                only = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, touching)
+                internal |= (a != only) & (b != only)
+            forces[rows[internal]] = 0.0
         result = np.zeros(self.model.nv)
         if forces.size:
             mujoco.mj_mulJacTVec(self.model, self.data, result, forces)

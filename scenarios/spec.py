@@ -27,7 +27,6 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import yaml
 from fingerflow.controllers.params import HERE as CONTROLLERS_DIR
 from fingerflow.controllers.params import IKParams, SequenceParams
 from fingerflow.robots.scene import Bottle
@@ -153,11 +152,13 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
     robot = load_spec(f.text("robot", ("neodavid", "allegro_xarm7"), "neodavid"))
 
     c = Fields(f.raw("controller", {}), "controller")
-    ik = IKParams.from_dict({**_yaml_file(CONTROLLERS_DIR / "ik.yaml"), **_mapping(c, "ik")}, "controller.ik")
+    ik = IKParams.from_dict({**load_mapping(CONTROLLERS_DIR / "ik.yaml"), **_mapping(c, "ik")}, "controller.ik")
     overrides = _mapping(c, "finger_flow")
     finger_flow = robot.finger_flow
     if overrides:  # over the robot's own file, itself over the paper's values
-        finger_flow = FingerFlowParams.from_dict({**_yaml_file(robot.finger_flow_file), **overrides}, base=robot.folder)
+        finger_flow = FingerFlowParams.from_dict(
+            {**load_mapping(robot.finger_flow_file), **overrides}, base=robot.folder
+        )
     controller = ControllerSpec(
         kind=c.text("kind", CONTROLLERS, "ff"),
         rate_hz=c.number("rate_hz", 1000.0, minimum=1.0, maximum=10000.0),
@@ -195,7 +196,7 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
     tracker = TrackerParams.from_dict(f.raw("tracker", {}))
     n_arm = len(robot.arm_active)
     # Table D.10's postures are neoDavid's 5 arm joints; another arm states its own
-    base_sequence = _yaml_file(CONTROLLERS_DIR / "sequence.yaml") if n_arm == 5 else {}
+    base_sequence = load_mapping(CONTROLLERS_DIR / "sequence.yaml") if n_arm == 5 else {}
     sequence = SequenceParams.from_dict({**base_sequence, **_mapping(f, "sequence")}, n_arm)
     output = Path(str(f.raw("output", f"results/{name}")))
     scenario = Scenario(
@@ -222,8 +223,3 @@ def _mapping(f: Fields, key: str) -> dict[str, Any]:
     if not isinstance(raw, dict):
         raise ConfigError(f"{f.where(key)}: must be a mapping, got {raw!r}")
     return dict(raw)
-
-
-def _yaml_file(path: Path) -> dict[str, Any]:
-    data = yaml.safe_load(path.read_text()) or {}
-    return dict(data)

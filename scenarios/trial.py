@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +29,7 @@ from fingerflow.controllers.ik import DifferentialIK
 from fingerflow.controllers.sequence import GraspSequence, Phase
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.plant import Plant
-from fingerflow.robots.scene import Bottle, Scene, Table
+from fingerflow.robots.scene import Scene, Table
 from fingerflow.scenarios.spec import Scenario
 from fingerflow.scenarios.tracker import Tracker
 
@@ -68,8 +68,14 @@ def _object_in_world(hand: FloatArray, x_hand: FloatArray) -> FloatArray:
     return out
 
 
+_REACH: dict[str, tuple[FloatArray, float]] = {}
+
+
 def arm_reach(robot: PinocchioRobot, samples: int = 2000) -> tuple[FloatArray, float]:
-    """The first active joint's position and the farthest the hand frame gets from it [m]."""
+    """The first active joint's position and the farthest the hand frame gets from it [m]
+    (sampled once per robot and process)."""
+    if robot.spec.name in _REACH:
+        return _REACH[robot.spec.name]
     rng = np.random.default_rng(0)
     lim = robot.limits()
     joint = robot.full.model.getJointId(robot.spec.arm_active[0])
@@ -78,6 +84,7 @@ def arm_reach(robot: PinocchioRobot, samples: int = 2000) -> tuple[FloatArray, f
         robot.forward(q)
         origin = robot.full.data.oMi[joint].translation.copy()
         reach = max(reach, float(np.linalg.norm(robot.pose("hand")[:3, 3] - origin)))
+    _REACH[robot.spec.name] = (origin, reach)
     return origin, reach
 
 
@@ -105,7 +112,6 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
         low, high = setup["start_distance"]
         x_hand = attractor + direction * rng.uniform(low, high)
         centre = _object_in_world(hand, x_hand)
-        upright = np.eye(3)
         table, velocity = None, np.zeros(3)
         pushes: list[tuple[float, FloatArray]] = []
         path: list[tuple[float, FloatArray]] = []
@@ -135,14 +141,7 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
                 velocity = speed * np.array([math.cos(angle), math.sin(angle), 0.0])
             if not 0.6 < table.height < 1.3:
                 continue
-            bottle = Bottle(
-                position=tuple(centre + np.array([0, 0, 1e-4])),
-                radius=b.radius,
-                height=b.height,
-                mass=b.mass,
-                friction=b.friction,
-                com_offset=b.com_offset,
-            )
+            bottle = replace(b, position=tuple(centre + np.array([0, 0, 1e-4])))
         else:
             bottle_kw: dict[str, Any] = {}
             if scenario.kind == "swinging_bottle":
@@ -169,16 +168,7 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
                     here = target
             if not 0.7 < centre[2] < 1.5:
                 continue
-            bottle = Bottle(
-                position=tuple(centre),
-                orientation=upright,
-                radius=b.radius,
-                height=b.height,
-                mass=b.mass,
-                friction=b.friction,
-                com_offset=b.com_offset,
-                **bottle_kw,
-            )
+            bottle = replace(b, position=tuple(centre), **bottle_kw)
         if float(np.linalg.norm(np.asarray(bottle.position) - shoulder)) > reach:
             continue
         scene = Scene(table=table, bottle=bottle, **scene_kwargs)
