@@ -55,6 +55,7 @@ from fingerflow.profile import Feature, Nearest, Profile, cone_direction, virtua
 from fingerflow.transition import ETA_FORMS, transition
 
 S1_CONTINUITY = ("blend", "virtual_ellipse")
+INSIDE_LAWS = ("stop", "slide")
 
 
 class Region(IntEnum):
@@ -63,7 +64,7 @@ class Region(IntEnum):
     CONE = 0  #: ``R_0`` (with ``D_a``): the linear flow, Eq. (3)/(9)
     PALMAR = 1  #: ``R_1``: the semi-tangent flow on the dynamic plane, Eq. (5)/(16)
     DORSAL = 2  #: ``D_2``: the static-plane flow, Eq. (11)
-    INSIDE = 3  #: inside the extended hull: zero
+    INSIDE = 3  #: inside the extended hull: zero, or the boundary's slide (``inside="slide"``)
 
 
 @dataclass(frozen=True)
@@ -81,6 +82,11 @@ class FlowParams:
         s1_blend: ``κ`` of the blend ``β`` at ``s_1``.
         barrier: width [m] of the skin outside the hull where an inward part of the flow is
             removed (ours).
+        inside: the flow where the object's centre is inside the extended hull (``Γ < 1``,
+            reached only through lag, noise or a push): ``"stop"`` (the paper: zero, so the
+            reach halts there, Sec. 6.4.3) or ``"slide"`` (ours: the law of the boundary
+            continued inside with its inward part removed, so the object slides along the
+            hull toward the opening instead of stalling).
     """
 
     a1: float = 5.0
@@ -92,6 +98,7 @@ class FlowParams:
     s1_continuity: str = "blend"
     s1_blend: float = 1.0
     barrier: float = 0.001
+    inside: str = "stop"
 
     def __post_init__(self) -> None:
         if not self.a1 >= self.a3 > 0.0:
@@ -104,6 +111,8 @@ class FlowParams:
             raise ValueError(f"eta_form: must be one of {list(ETA_FORMS)}, got {self.eta_form!r}")
         if self.s1_continuity not in S1_CONTINUITY:
             raise ValueError(f"s1_continuity: must be one of {list(S1_CONTINUITY)}, got {self.s1_continuity!r}")
+        if self.inside not in INSIDE_LAWS:
+            raise ValueError(f"inside: must be one of {list(INSIDE_LAWS)}, got {self.inside!r}")
 
 
 @dataclass(frozen=True)
@@ -193,7 +202,7 @@ def _palmar(
     vz1 = vz1 - inward * near.nx
     vz2 = vz2 - inward * near.ny
     inside = (near.gamma < 1.0) & ~in_cone  # the cone is hull-free by construction
-    keep = ~inside
+    keep = ~inside | (p.inside == "slide")
     velocity = np.stack([vz1 * np.cos(mer.alpha) * keep, vz1 * np.sin(mer.alpha) * keep, vz2 * keep], axis=1)
     region = np.where(in_cone, Region.CONE, np.where(inside, Region.INSIDE, Region.PALMAR))
     return velocity, angle, region
@@ -246,7 +255,8 @@ def _dorsal(
         v1[rows] = b1 - push * (mx - cos_ab * ax)
         v2[rows] = b2 - push * (my - cos_ab * ay)
         v3[rows] = b3 - push * (mz - cos_ab * az)
-    keep = near.gamma >= 1.0
+    outside = near.gamma >= 1.0
+    keep = outside | (p.inside == "slide")
     velocity = np.stack([v1 * keep, v2 * keep, v3 * keep], axis=1)
-    region = np.where(keep, Region.DORSAL, Region.INSIDE)
+    region = np.where(outside, Region.DORSAL, Region.INSIDE)
     return velocity, angle, region

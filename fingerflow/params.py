@@ -10,7 +10,7 @@ import numpy as np
 
 from fingerflow._checks import FloatArray
 from fingerflow._yaml import ConfigError, Fields, load_mapping
-from fingerflow.flow import S1_CONTINUITY, FlowParams
+from fingerflow.flow import INSIDE_LAWS, S1_CONTINUITY, FlowParams
 from fingerflow.hull_params import DATA, HullParams
 from fingerflow.transition import ETA_FORMS
 
@@ -101,6 +101,7 @@ class FingerFlowParams:
             s1_continuity=f.text("s1_continuity", S1_CONTINUITY, "blend"),
             s1_blend=f.number("s1_blend", 1.0, minimum=0.0),
             barrier=f.number("barrier", 0.001, minimum=0.0),
+            inside=f.text("inside", INSIDE_LAWS, "stop"),
         )
         rot = Fields(f.raw("desired_rotation"), "desired_rotation")
         axis = rot.vector("axis", 3)

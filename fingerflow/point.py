@@ -323,7 +323,7 @@ def point_flow(
         if p.s1_continuity == "virtual_ellipse":
             beta = 1.0
         angle = eta * beta * gamma_0
-        if gamma < 1.0:
+        if gamma < 1.0 and p.inside == "stop":
             return (0.0, 0.0, 0.0), Region.INSIDE, gamma, eta, angle
         c, s = math.cos(angle), math.sin(angle)
         vz1 = c * fx - s * fy
@@ -331,13 +331,13 @@ def point_flow(
         inward = min(vz1 * nx + vz2 * ny, 0.0) * _barrier(gamma, slope, p.barrier)
         vz1 -= inward * nx
         vz2 -= inward * ny
-        return (vz1 * ca, vz1 * sa, vz2), Region.PALMAR, gamma, eta, angle
+        return (vz1 * ca, vz1 * sa, vz2), Region.PALMAR if gamma >= 1.0 else Region.INSIDE, gamma, eta, angle
     n3x, n3y, n3z = hull.surface_normal(alpha, prof, rho, x3, nx, ny, slope, feature)
     ns = math.hypot(n3x, n3z)
     esx, esz = (1.0, 0.0) if ns < 1e-12 else (-n3z / ns, n3x / ns)
     gx, gz = -p.a1 * x1, -p.a3 * dz
     angle = eta * math.atan2(gx * esz - gz * esx, gx * esx + gz * esz)
-    if gamma < 1.0:
+    if gamma < 1.0 and p.inside == "stop":
         return (0.0, 0.0, 0.0), Region.INSIDE, gamma, eta, angle
     c, s = math.cos(angle), math.sin(angle)
     v1 = c * gx - s * gz
@@ -358,4 +358,4 @@ def point_flow(
             v1 -= push * (mx - cos_ab * n3x)
             v2 -= push * (my - cos_ab * n3y)
             v3 -= push * (mz - cos_ab * n3z)
-    return (v1, v2, v3), Region.DORSAL, gamma, eta, angle
+    return (v1, v2, v3), Region.DORSAL if gamma >= 1.0 else Region.INSIDE, gamma, eta, angle

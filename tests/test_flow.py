@@ -76,6 +76,28 @@ def test_linear_flow_in_the_cone_and_zero_inside(ff: FingerFlow, rng: np.random.
     assert np.allclose(v, -a * (axis - ff.attractor))
 
 
+def test_the_slide_law_moves_an_object_inside_the_hull_along_it_never_deeper(
+    ff: FingerFlow, rng: np.random.Generator
+) -> None:
+    """``inside="slide"``: inside the hull the flow is the boundary's law without its inward
+    part, so it is non-zero almost everywhere and never points into the hull (``v · ∇Γ ≥ 0``)."""
+    import dataclasses
+
+    q = ff.params.hand_cage
+    hull = ff.hull(q)
+    pts = rng.uniform(-0.15, 0.15, (20000, 3))
+    slide = dataclasses.replace(ff.params.flow, inside="slide")
+    field = semi_tangent_flow(hull, pts, slide)
+    inside = field.region == Region.INSIDE
+    assert inside.sum() > 500 and np.all(hull.contains(pts[inside]))
+    v, normals = field.velocity[inside], hull.normal(pts[inside])
+    assert np.mean(np.linalg.norm(v, axis=1) > 1e-6) > 0.9
+    assert np.all(np.einsum("ij,ij->i", v, normals) >= -1e-9 * np.linalg.norm(v, axis=1))
+    outside = ~inside
+    stop = semi_tangent_flow(hull, pts, ff.params.flow)
+    assert np.array_equal(stop.velocity[outside], field.velocity[outside])  # the same law outside
+
+
 def test_palmar_flow_stays_in_its_dynamic_plane(ff: FingerFlow, rng: np.random.Generator) -> None:
     q = ff.params.hand_cage
     pts = ff.attractor + rng.uniform(-0.5, 0.5, (5000, 3))

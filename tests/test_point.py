@@ -13,11 +13,14 @@ from fingerflow.verify import sample_configurations
 from tests.geometry import boundary_points
 
 
-@pytest.mark.parametrize("continuity", ["blend", "virtual_ellipse"])
-def test_point_path_equals_the_vectorised_path(ff: FingerFlow, rng: np.random.Generator, continuity: str) -> None:
+@pytest.mark.parametrize(("continuity", "inside"), [("blend", "stop"), ("virtual_ellipse", "stop"), ("blend", "slide")])
+def test_point_path_equals_the_vectorised_path(
+    ff: FingerFlow, rng: np.random.Generator, continuity: str, inside: str
+) -> None:
     """Same region everywhere; same flow to 1e-7 relative (the two paths round differently at
     1e-9 from s_1, where β divides small distances)."""
-    ff = FingerFlow(ff.params.with_changes(flow=dataclasses.replace(ff.params.flow, s1_continuity=continuity)))
+    flow = dataclasses.replace(ff.params.flow, s1_continuity=continuity, inside=inside)
+    ff = FingerFlow(ff.params.with_changes(flow=flow))
     p = ff.params
     for q in sample_configurations(ff, 3, 0.6, rng):
         hull = ff.hull(q)
