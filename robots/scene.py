@@ -48,8 +48,11 @@ class Bottle:
         position: centre of the cylinder [m] in the world; orientation: its rotation matrix
             (the bottle's axis is its z axis), upright by default.
         radius, height [m]; mass [kg]; friction: sliding friction coefficient.
-        com_offset: centre of mass along the bottle's axis from its centre [m] (a negative
-            value makes the roly-poly of the simulation study, Sec. 6.4).
+        com_offset: centre of mass along the bottle's axis from its centre [m].
+        round_base: the bottom is a hemisphere of the bottle's radius instead of a flat disc;
+            with the centre of mass below the hemisphere's centre (``com_offset <
+            radius - height / 2``) the bottle rights itself from any tilt: the roly-poly of
+            the simulation study (Sec. 6.4), which rocks instead of toppling when pushed.
         rope_anchor: world point [m] a rope hangs the bottle from (its top), or ``None`` for a
             free bottle; rope_length [m]: the rope's length (default: the initial distance).
     """
@@ -61,6 +64,7 @@ class Bottle:
     mass: float = 0.5
     friction: float = 0.8
     com_offset: float = 0.0
+    round_base: bool = False
     rope_anchor: tuple[float, float, float] | None = None
     rope_length: float | None = None
 
@@ -74,6 +78,10 @@ class Bottle:
         if not abs(self.com_offset) < self.height / 2:
             raise ValueError(
                 f"bottle.com_offset must lie inside the bottle (|.| < {self.height / 2}), got {self.com_offset}"
+            )
+        if self.round_base and not self.height > 2 * self.radius:
+            raise ValueError(
+                f"bottle.round_base needs height > 2 radius, got height {self.height} and radius {self.radius}"
             )
         if self.rope_anchor is not None:
             as_array("bottle.rope_anchor", self.rope_anchor, (3,))
@@ -137,15 +145,28 @@ def add_scene(spec: mujoco.MjSpec, scene: Scene) -> None:
         body.mass = b.mass
         body.ipos = [0, 0, b.com_offset]
         body.inertia = list(b.inertia())
+        bottom = b.radius if b.round_base else 0.0  # the cylinder starts above the hemisphere
         body.add_geom(
             name="bottle",
             type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-            size=[b.radius, b.height / 2, 0],
+            size=[b.radius, (b.height - bottom) / 2, 0],
+            pos=[0, 0, bottom / 2],
             friction=[b.friction, 0.005, 0.0001],
             rgba=[0.8, 0.1, 0.1, 1],
             mass=0,
             density=0,
         )
+        if b.round_base:
+            body.add_geom(
+                name="bottle_base",
+                type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                size=[b.radius, 0, 0],
+                pos=[0, 0, -b.height / 2 + b.radius],
+                friction=[b.friction, 0.005, 0.0001],
+                rgba=[0.8, 0.1, 0.1, 1],
+                mass=0,
+                density=0,
+            )
         if scene.holder:
             holder = world.add_body(name="holder", mocap=True, pos=list(b.position), quat=list(_quat(b.orientation)))
             holder.add_geom(

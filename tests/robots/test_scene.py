@@ -27,6 +27,35 @@ def test_the_centre_of_mass_is_settable(neodavid: RobotSpec) -> None:
     assert np.all(bottle.inertia() > 0)
 
 
+def test_a_roly_poly_rocks_in_place_where_a_flat_one_slides(neodavid: RobotSpec) -> None:
+    """The same push (0.6 m/s at the centre) on a cylinder with its centre of mass 1.5 cm above
+    its bottom: on a hemispherical base it rocks in place and rights itself (the paper's
+    "swing like a Roly-Poly toy"); on a flat base it slides without rocking."""
+    tilts = {}
+    for round_base in (True, False):
+        bottle = Bottle(
+            position=(1.5, 0.0, 1.0 + 0.1 + 1e-4),
+            radius=0.03,
+            height=0.2,
+            mass=0.4,
+            com_offset=-0.085,
+            round_base=round_base,
+        )
+        plant = Plant(neodavid, Scene(table=Table(position=(1.5, 0.0), height=1.0), bottle=bottle))
+        dof = plant.model.jnt_dofadr[plant.model.joint("bottle_free").id]
+        plant.data.qvel[dof] = 0.6
+        hold = plant.q()[len(neodavid.arm_joints) :]
+        tilt = []
+        for _ in range(300):
+            plant.step(np.zeros(len(neodavid.arm_active)), hold, steps=10)
+            pose = plant.body_pose("bottle")
+            tilt.append(float(np.degrees(np.arccos(np.clip(pose[2, 2], -1.0, 1.0)))))
+        tilts[round_base] = (max(tilt), tilt[-1], float(np.linalg.norm(pose[:2, 3] - [1.5, 0.0])))
+    peak, last, moved = tilts[True]
+    assert 10.0 < peak < 45.0 and last < peak and moved < 0.02, tilts
+    assert tilts[False][0] < 2.0 and tilts[False][2] > 0.01, tilts
+
+
 def test_a_hung_bottle_swings_on_its_rope(neodavid: RobotSpec) -> None:
     anchor = (1.5, 0.0, 2.0)
     bottle = Bottle(position=(1.7, 0.0, 1.35), rope_anchor=anchor)  # rope taut, off the vertical
