@@ -1,3 +1,16 @@
 # Finger Flow on the neoDavid model: the paper's parameters (fingerflow/data/finger_flow.yaml,
-# Table D.9), with the hull fitted to this model's hand.
+# Table D.9), with the hull fitted to this model's hand and two choices of ours for the
+# closed loop in MuJoCo (robots/neodavid/README.md, "Closed loop"):
 hull: hull.yaml
+# Table D.9's q_{f,d} leaves this model's fingers 14-22 mm off a 5 cm bottle at x*, and the
+# object is held 2.4 cm off the hand axis, so Finger Flow drags a grasped object at |A e| =
+# 0.1 m/s. Fitted in the plant so a 6 cm cylinder is squeezed on the axis (0.0 / -0.001 m):
+power_grasp:
+  thumb:  [0.45, 1.2, 1.0, 0.8]
+  index:  [0.0, 1.0, 1.0, 0.8]
+  middle: [0.0, 1.0, 1.0, 0.8]
+  ring:   [0.0, 1.0, 1.0, 0.8]
+  little: [0.0, 1.2, 0.8, 0.6]
+# Where lag or a push puts the object's centre inside the hull, slide along it instead of
+# stopping (the paper's law stops there, Sec. 6.4.3).
+inside: slide
