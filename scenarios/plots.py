@@ -16,6 +16,7 @@ import numpy as np
 COLOURS = {
     "success": "tab:green",
     "dropped": "tab:orange",
+    "false_confirmation": "tab:olive",
     "finger_collision": "tab:red",
     "knocked_away": "tab:purple",
     "lost_tracking": "tab:gray",

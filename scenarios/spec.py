@@ -11,7 +11,7 @@
       rate_hz: 1000
       ik: {solver: daqp}        # any field of controllers/ik.yaml
       finger_flow: {}           # any Finger Flow field over the robot's (the paper's by default)
-    object: {radius: 0.025, height: 0.3, mass: 0.5, friction: 0.8, com_offset: 0.0}
+    object: {radius: 0.025, height: 0.3, mass: 0.5, friction: 0.8, com_offset: 0.0, round_base: false}
     tracker: {rate_hz: 30}      # any field of the tracker model
     sequence: {}                # any field of controllers/sequence.yaml
     torque_source: external     # external: every contact outside the robot (the paper's
@@ -66,14 +66,18 @@ SETUPS: dict[str, dict[str, Any]] = {
         "side": "both",  # palmar | dorsal | both (the hand's side facing the object at the start)
         "initial_speed": [0.1, 0.4],  # horizontal speed given to the cylinder [m/s]
         "start_distance": [0.25, 0.4],
-        "table_height": 0.95,
+        # a pedestal under the cylinder, at the height of its base: small, so that the arm
+        # reaching around it from below (dorsal starts) does not run into its top
+        "table_radius": 0.1,
     },
 }
 
 # The object of each kind unless the file says otherwise: the paper's ketchup bottle; the
-# simulation study's roly-poly is a bottle with its centre of mass near the base.
+# simulation study's roly-poly is a cylinder on a hemispherical base with its centre of mass
+# below the hemisphere's centre (1.5 cm above its bottom), so a push makes it rock and it rights
+# itself instead of toppling (the paper gives no dimensions; these are ours).
 OBJECT_DEFAULTS: dict[str, dict[str, float]] = {
-    "roly_poly": {"radius": 0.03, "height": 0.2, "mass": 0.4, "friction": 0.8, "com_offset": -0.075},
+    "roly_poly": {"radius": 0.03, "height": 0.2, "mass": 0.4, "friction": 0.8, "com_offset": -0.085, "round_base": 1},
 }
 
 
@@ -151,14 +155,34 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
     kind = f.text("kind", KINDS)
     robot = load_spec(f.text("robot", ("neodavid", "allegro_xarm7"), "neodavid"))
 
+    o = Fields(f.raw("object", {}), "object")
+    defaults = {"radius": 0.025, "height": 0.3, "mass": 0.5, "friction": 0.8, "com_offset": 0.0, "round_base": 0}
+    defaults.update(OBJECT_DEFAULTS.get(kind, {}))
+    values = {
+        key: o.number(key, default, minimum=None if key == "com_offset" else 0.0, exclusive=key != "com_offset")
+        for key, default in defaults.items()
+        if key != "round_base"
+    }
+    round_base = o.flag("round_base", bool(defaults["round_base"]))
+    o.done()
+    try:
+        bottle = Bottle(
+            radius=values["radius"],
+            height=values["height"],
+            mass=values["mass"],
+            friction=values["friction"],
+            com_offset=values["com_offset"],
+            round_base=round_base,
+        )
+    except ValueError as error:
+        raise ConfigError(f"object: {error}") from error
+
     c = Fields(f.raw("controller", {}), "controller")
     ik = IKParams.from_dict({**load_mapping(CONTROLLERS_DIR / "ik.yaml"), **_mapping(c, "ik")}, "controller.ik")
-    overrides = _mapping(c, "finger_flow")
-    finger_flow = robot.finger_flow
-    if overrides:  # over the robot's own file, itself over the paper's values
-        finger_flow = FingerFlowParams.from_dict(
-            {**load_mapping(robot.finger_flow_file), **overrides}, base=robot.folder
-        )
+    # over the robot's own file, itself over the paper's values; r_o is the object's radius
+    # (Assumption 1: the tracker knows the object) unless the file says otherwise
+    overrides = {"object_radius": bottle.radius, **_mapping(c, "finger_flow")}
+    finger_flow = FingerFlowParams.from_dict({**load_mapping(robot.finger_flow_file), **overrides}, base=robot.folder)
     controller = ControllerSpec(
         kind=c.text("kind", CONTROLLERS, "ff"),
         rate_hz=c.number("rate_hz", 1000.0, minimum=1.0, maximum=10000.0),
@@ -173,25 +197,6 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
             f"controller.rate_hz: the plant steps at {plant_rate:g} Hz, so the rate must divide it, "
             f"got {controller.rate_hz:g}"
         )
-
-    o = Fields(f.raw("object", {}), "object")
-    defaults = {"radius": 0.025, "height": 0.3, "mass": 0.5, "friction": 0.8, "com_offset": 0.0}
-    defaults.update(OBJECT_DEFAULTS.get(kind, {}))
-    values = {
-        key: o.number(key, default, minimum=None if key == "com_offset" else 0.0, exclusive=key != "com_offset")
-        for key, default in defaults.items()
-    }
-    o.done()
-    try:
-        bottle = Bottle(
-            radius=values["radius"],
-            height=values["height"],
-            mass=values["mass"],
-            friction=values["friction"],
-            com_offset=values["com_offset"],
-        )
-    except ValueError as error:
-        raise ConfigError(f"object: {error}") from error
 
     tracker = TrackerParams.from_dict(f.raw("tracker", {}))
     n_arm = len(robot.arm_active)

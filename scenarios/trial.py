@@ -10,6 +10,8 @@ and the fingers hold.
 A trial ends when the pour is over (or ``duration`` passes without a confirmed grasp). Its
 outcome is ``success`` (confirmed, and the object still in the hand when the pour ends) or
 the first failure that applies: ``dropped`` (confirmed, then lost during the pour),
+``false_confirmation`` (confirmed while the object was not in the hand: the torques came
+from another contact, the table's),
 ``finger_collision`` (the hand touched the object before caging it, ``ε < 0.5``, and no
 grasp followed), ``knocked_away`` (the object fell over or left the table), ``lost_tracking``
 (more than a second without a usable estimate), ``timeout``.
@@ -135,7 +137,9 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
                 height = float(centre[2] - b.height / 2)
                 if not 0.6 < height < 1.3:
                     continue
-                table = Table(position=(float(centre[0]), float(centre[1])), height=height)
+                table = Table(
+                    position=(float(centre[0]), float(centre[1])), height=height, radius=setup["table_radius"]
+                )
                 angle = rng.uniform(0, 2 * np.pi)
                 speed = rng.uniform(*setup["initial_speed"])
                 velocity = speed * np.array([math.cos(angle), math.sin(angle), 0.0])
@@ -230,10 +234,14 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
     pushes, path = list(setup.pushes), list(setup.holder_path)
     start_height = float(plant.body_pose("bottle")[2, 3])
     peak_speed, touched_before_cage, confirmed_at = 0.0, False, None
+    first_touch: dict[str, Any] | None = None
+    closest = math.inf  # smallest object–attractor distance before confirmation [m]
     distance_at_confirm, spin_at_contact, spin_at_confirm = math.nan, None, math.nan
     lost_time, released = 0.0, False
     fell = False
-    record: dict[str, list[Any]] = {k: [] for k in ("t", "q", "object", "hand", "x", "phase")}
+    record: dict[str, list[Any]] = {
+        k: [] for k in ("t", "q", "object", "hand", "x", "phase", "closing", "engaged", "touching")
+    }
     next_record, end = 0.0, scenario.duration
     holder = 0
     hold_pos = np.array(setup.scene.bottle.position) if setup.scene.bottle else np.zeros(3)
@@ -266,7 +274,20 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
         torques = plant.finger_torques("bottle" if scenario.torque_source == "object" else None)
         command = sequence.update(t, q[:n_active], torques, arm_velocity, fingers)
         closing = out.closing if out is not None else 0.0
-        if sequence.phase is Phase.APPROACH and closing < CAGED and _touching(plant, bottle_id):
+        if sequence.phase is Phase.APPROACH:
+            closest = min(closest, float(np.linalg.norm(x_true - ff.attractor)))
+        link = _touching_link(plant, bottle_id) if sequence.phase is Phase.APPROACH else None
+        if link is not None and first_touch is None:
+            seen_x = x if estimate.pose is not None else None
+            first_touch = {
+                "time": t,
+                "link": link,
+                "closing": closing,
+                "gamma": float(ff.hull(q[n_arm:]).gamma(x_true[None])[0]),
+                "tracker_error": None if seen_x is None else float(np.linalg.norm(seen_x - x_true)),
+                "object_speed": speed,
+            }
+        if link is not None and closing < CAGED:
             touched_before_cage = True
         if spin_at_contact is None and np.any(np.abs(torques) > 0):
             spin_at_contact = _spin(truth)
@@ -283,8 +304,10 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
                 hold_pos = path.pop(0)[1]
             current = plant.data.mocap_pos[holder]
             plant.data.mocap_pos[holder] = current + np.clip(hold_pos - current, -0.3 * dt, 0.3 * dt)
-        while pushes and pushes[0][0] <= t:
-            plant.data.qvel[dof : dof + 3] += pushes.pop(0)[1] if speed < scenario.setup.get("max_speed", 1.0) else 0.0
+        while pushes and pushes[0][0] <= t:  # a push due while the bottle is at its top speed is skipped
+            kick = pushes.pop(0)[1]
+            if speed < scenario.setup.get("max_speed", 1.0):
+                plant.data.qvel[dof : dof + 3] += kick
         if scenario.kind in ("tabletop", "roly_poly") and truth[2, 2] < math.cos(math.radians(60)):
             fell = True
         plant.step(command.arm_velocity, command.finger_targets, steps=per_tick)
@@ -296,6 +319,9 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
             record["hand"].append(hand)
             record["x"].append(x_true)
             record["phase"].append(sequence.phase.value)
+            record["closing"].append(closing)
+            record["engaged"].append(sequence.confirmation.engaged)
+            record["touching"].append(link is not None)
     final = plant.body_pose("bottle")
     hand = robot.frame_pose(plant.q(), "hand")
     x_end = hand[:3, :3].T @ (final[:3, 3] - hand[:3, 3])
@@ -303,7 +329,7 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
     if held:
         outcome = "success"
     elif confirmed_at is not None:
-        outcome = "dropped"
+        outcome = "dropped" if distance_at_confirm < HELD_DISTANCE else "false_confirmation"
     elif touched_before_cage:
         outcome = "finger_collision"
     elif fell or float(final[2, 3]) < start_height - 0.1:
@@ -327,6 +353,8 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
         "object_peak_speed": peak_speed,
         "distance_at_confirmation": None if confirmed_at is None else distance_at_confirm,
         "in_cage": None if confirmed_at is None else in_cage,
+        "closest_distance": closest,
+        "first_touch": first_touch,
         "ik_fallbacks": int(ik.counts["fallback"]),
         "ik_soft": int(ik.counts["soft"]),
         "tracker_lost_s": lost_time,
@@ -345,13 +373,16 @@ def hand_start_x(setup: Setup, robot: PinocchioRobot, scenario: Scenario) -> Flo
     return out
 
 
-def _touching(plant: Plant, body: int) -> bool:
+def _touching_link(plant: Plant, body: int) -> str | None:
+    """The first hand link in contact with a body, or ``None``."""
     hand = set(plant.index.hand_bodies)
     for c in plant.data.contact[: plant.data.ncon]:
         a, b = int(plant.model.geom_bodyid[c.geom1]), int(plant.model.geom_bodyid[c.geom2])
-        if (a == body and b in hand) or (b == body and a in hand):
-            return True
-    return False
+        if a == body and b in hand:
+            return str(plant.model.body(b).name)
+        if b == body and a in hand:
+            return str(plant.model.body(a).name)
+    return None
 
 
 def _spin(pose: FloatArray) -> float:

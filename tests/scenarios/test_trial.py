@@ -6,12 +6,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fingerflow.scenarios.spec import KINDS, scenario_from_dict
+from fingerflow.scenarios.results import ResultsFile
+from fingerflow.scenarios.run import run_scenario
+from fingerflow.scenarios.spec import KINDS, SHIPPED, scenario_from_dict
 from fingerflow.scenarios.trial import run_trial
 
-from fingerflow._yaml import ConfigError
+from fingerflow._yaml import ConfigError, load_mapping
 
-OUTCOMES = {"success", "dropped", "finger_collision", "knocked_away", "lost_tracking", "timeout"}
+OUTCOMES = {"success", "dropped", "false_confirmation", "finger_collision", "knocked_away", "lost_tracking", "timeout"}
 
 
 @pytest.mark.parametrize("kind", KINDS)
@@ -22,6 +24,14 @@ def test_a_short_trial_runs_and_reports(kind: str, tmp_path: Path) -> None:
     assert row["simulated_s"] == pytest.approx(0.5, abs=0.002)
     saved = np.load(tmp_path / "trajectories" / "trial_00000.npz")
     assert saved["q"].shape[1] == len(scenario.robot.full_joints) and len(saved["t"]) >= 40
+
+
+def test_a_push_due_while_the_bottle_is_at_top_speed_is_skipped(tmp_path: Path) -> None:
+    """Regression: such a push was never taken off the queue, and the trial never ended."""
+    setup = {"max_speed": 0.05, "push_interval": [0.1, 0.2]}
+    scenario = scenario_from_dict({"kind": "swinging_bottle", "duration": 1.5, "setup": setup}, tmp_path)
+    row = run_trial(scenario, 0)
+    assert row["simulated_s"] == pytest.approx(1.5, abs=0.002) and row["object_peak_speed"] > 0.05
 
 
 def test_the_same_seed_gives_the_same_row(tmp_path: Path) -> None:
@@ -47,3 +57,45 @@ def test_bad_scenarios_are_named(tmp_path: Path) -> None:
         scenario_from_dict({"kind": "tabletop", "torque_source": "tactile"}, tmp_path)
     with pytest.raises(ConfigError, match=r"gain: must be \[a1, a1, a3\]"):
         scenario_from_dict({"kind": "tabletop", "controller": {"finger_flow": {"gain": [1, 2, 3]}}}, tmp_path)
+
+
+def test_the_object_radius_of_finger_flow_is_the_objects(tmp_path: Path) -> None:
+    scenario = scenario_from_dict({"kind": "roly_poly"}, tmp_path)
+    assert scenario.controller.finger_flow.object_radius == scenario.bottle.radius == 0.03
+    told = scenario_from_dict({"kind": "roly_poly", "controller": {"finger_flow": {"object_radius": 0.02}}}, tmp_path)
+    assert told.controller.finger_flow.object_radius == 0.02
+
+
+def test_a_cylinder_at_rest_at_the_attractor_is_grasped_held_and_poured(tmp_path: Path) -> None:
+    """The closed loop end to end where reaching is trivial: the roly-poly stands still at x*
+    (within 2 mm) of a hand in the cage; FF closes the fingers, the grasp is confirmed after
+    the hold time and the cylinder stays in the hand through the pour."""
+    data = {
+        **load_mapping(SHIPPED["roly_poly"]),
+        "setup": {"initial_speed": [0.0, 0.0], "start_distance": [0.0, 0.002], "side": "palmar"},
+    }
+    scenario = scenario_from_dict(data, tmp_path)
+    for trial in range(2):
+        row = run_trial(scenario, trial)
+        assert row["outcome"] == "success", row
+        assert 1.0 < row["time_to_grasp"] < 2.0 and row["distance_at_confirmation"] < 0.01
+
+
+def test_finger_flow_grasps_from_dorsal_starts_where_pbvs_does_not(tmp_path: Path) -> None:
+    """The paper's central comparison (Table 2, dorsal column: PBVS 0/134, FF 134/134) on the
+    roly-poly: the same 10 dorsal starts for both (seed fixed once, not picked by results).
+    PBVS drives the object straight at x*, through the back of the hand; FF leads it around
+    the hull into the cage: FF brings it within 3 cm of x* more often, and grasps more often."""
+    base = {**load_mapping(SHIPPED["roly_poly"]), "seed": 2026, "trials": 10, "setup": {"side": "dorsal"}}
+    rows = {}
+    for kind in ("ff", "pbvs"):
+        data = {**base, "controller": {**base["controller"], "kind": kind}}
+        scenario = scenario_from_dict(data, tmp_path, kind).with_trials(output=tmp_path / kind)
+        run_scenario(scenario, workers=2, progress=False, plots=False)
+        rows[kind] = ResultsFile(tmp_path / kind / "results.jsonl").rows()
+    assert all(r["region"] == "dorsal" for r in rows["ff"] + rows["pbvs"])
+    near = {k: sum(r["closest_distance"] < 0.03 for r in v) for k, v in rows.items()}
+    wins = {k: sum(r["outcome"] == "success" for r in v) for k, v in rows.items()}
+    outcomes = {k: [r["outcome"] for r in v] for k, v in rows.items()}
+    assert near["ff"] > near["pbvs"], (near, outcomes)
+    assert wins["ff"] > wins["pbvs"], (wins, outcomes)
