@@ -19,7 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent
 VENV = ROOT / ".venv"
 BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
-MAIN_JOB = ["fingerflow", "reach"]
+MAIN_JOB = ["fingerflow", "run", "roly_poly"]  # the simulation study (Sec. 6.4), its defaults
 # Top-level folders that install as `fingerflow.<name>` (see pyproject.toml).
 STACK = ("robots", "controllers", "scenarios", "viz")
 
