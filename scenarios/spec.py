@@ -182,7 +182,12 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
     # over the robot's own file, itself over the paper's values; r_o is the object's radius
     # (Assumption 1: the tracker knows the object) unless the file says otherwise
     overrides = {"object_radius": bottle.radius, **_mapping(c, "finger_flow")}
-    finger_flow = FingerFlowParams.from_dict({**load_mapping(robot.finger_flow_file), **overrides}, base=robot.folder)
+    try:
+        finger_flow = FingerFlowParams.from_dict(
+            {**load_mapping(robot.finger_flow_file), **overrides}, base=robot.folder
+        )
+    except ConfigError as error:
+        raise ConfigError(f"controller.finger_flow.{error}") from error
     controller = ControllerSpec(
         kind=c.text("kind", CONTROLLERS, "ff"),
         rate_hz=c.number("rate_hz", 1000.0, minimum=1.0, maximum=10000.0),

@@ -55,7 +55,7 @@ def test_bad_scenarios_are_named(tmp_path: Path) -> None:
         scenario_from_dict({"kind": "tabletop", "controller": {"rate_hz": 300}}, tmp_path)
     with pytest.raises(ConfigError, match=r"torque_source: must be one of \['external', 'object'\], got 'tactile'"):
         scenario_from_dict({"kind": "tabletop", "torque_source": "tactile"}, tmp_path)
-    with pytest.raises(ConfigError, match=r"gain: must be \[a1, a1, a3\]"):
+    with pytest.raises(ConfigError, match=r"^controller.finger_flow.gain: must be \[a1, a1, a3\]"):
         scenario_from_dict({"kind": "tabletop", "controller": {"finger_flow": {"gain": [1, 2, 3]}}}, tmp_path)
 
 
