@@ -98,6 +98,10 @@ class RobotSpec:
     folder: Path = ROBOTS_DIR
     finger_flow_file: Path = ROBOTS_DIR
 
+    def finger_flow_with(self, overrides: dict[str, Any]) -> FingerFlowParams:
+        """This robot's Finger Flow file with some fields replaced (a scenario's, a replay's)."""
+        return FingerFlowParams.from_dict({**load_mapping(self.finger_flow_file), **overrides}, base=self.folder)
+
     @property
     def finger_joints(self) -> tuple[str, ...]:
         return tuple(name for names in self.fingers.values() for name in names)

@@ -24,7 +24,24 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
         raise SystemExit(f"fingerflow run: --trials must be >= 1, got {args.trials}")
     if args.workers < 1:
         raise SystemExit(f"fingerflow run: --workers must be >= 1, got {args.workers}")
-    return run_scenario(scenario, workers=args.workers, progress=not args.no_progress)
+    observer = None
+    if args.viz:  # the live viewer: trials in this process, streamed to meshcat
+        from fingerflow.viz.live import LiveView
+
+        observer = LiveView(scenario.robot, rate=args.viz_rate)
+        print(f"live view at {observer.url()}", flush=True)
+    try:
+        summary = run_scenario(scenario, workers=args.workers, progress=not args.no_progress, observer=observer)
+    finally:
+        if observer is not None:
+            from fingerflow.viz.window import stop
+
+            observer.finish()
+            stop(observer.vis)
+    if observer is not None:
+        summary["viz_frames"] = observer.frames
+        summary["viz_wall_share"] = observer.spent_total / max(observer.wall_total, 1e-9)
+    return summary
 
 
 def register(sub: Any, bench: Any) -> None:
@@ -39,3 +56,5 @@ def register(sub: Any, bench: Any) -> None:
     )
     p.add_argument("--out", default=None, help="output folder (default: the file's)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    p.add_argument("--viz", action="store_true", help="stream the trials to a live meshcat viewer (prints its URL)")
+    p.add_argument("--viz-rate", type=float, default=30.0, help="live frames per simulated second at most")

@@ -13,7 +13,7 @@ import json
 import multiprocessing
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -31,9 +31,9 @@ def _init(scenario: Scenario) -> None:
     _SCENARIO = scenario
 
 
-def _one(trial: int) -> dict[str, Any]:
+def _one(trial: int, observer: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
     assert _SCENARIO is not None
-    return run_trial(_SCENARIO, trial, _SCENARIO.output / "trajectories")
+    return run_trial(_SCENARIO, trial, _SCENARIO.output / "trajectories", observer)
 
 
 def _progress(done: int, total: int, started: float, stream: Any) -> None:
@@ -44,8 +44,16 @@ def _progress(done: int, total: int, started: float, stream: Any) -> None:
     stream.flush()
 
 
-def run_scenario(scenario: Scenario, workers: int = 1, progress: bool = True, plots: bool = True) -> dict[str, Any]:
-    """Run the trials not yet in the results file; return the summary of all of them."""
+def run_scenario(
+    scenario: Scenario,
+    workers: int = 1,
+    progress: bool = True,
+    plots: bool = True,
+    observer: Callable[[dict[str, Any]], None] | None = None,
+) -> dict[str, Any]:
+    """Run the trials not yet in the results file; return the summary of all of them. An
+    ``observer`` (the live viewer) sees every tick of every trial, so trials then run in
+    this process, one after another."""
     results = ResultsFile(scenario.output / "results.jsonl")
     pending = [k for k in range(scenario.trials) if k not in results.done]
     if pending:  # an impossible set-up (an object out of reach) fails here, before any trial
@@ -56,14 +64,14 @@ def run_scenario(scenario: Scenario, workers: int = 1, progress: bool = True, pl
     if progress:
         _progress(done, scenario.trials, started, stream)
     rows: Iterator[dict[str, Any]]
-    if workers > 1 and len(pending) > 1:
+    if workers > 1 and len(pending) > 1 and observer is None:
         context = multiprocessing.get_context("spawn")  # no fork of MuJoCo/Pinocchio state
         pool = context.Pool(workers, initializer=_init, initargs=(scenario,))
         rows = pool.imap_unordered(_one, pending)
     else:
         pool = None
         _init(scenario)
-        rows = (_one(k) for k in pending)
+        rows = (_one(k, observer) for k in pending)
     try:
         for row in rows:
             results.append(row)

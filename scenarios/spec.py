@@ -183,9 +183,7 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
     # (Assumption 1: the tracker knows the object) unless the file says otherwise
     overrides = {"object_radius": bottle.radius, **_mapping(c, "finger_flow")}
     try:
-        finger_flow = FingerFlowParams.from_dict(
-            {**load_mapping(robot.finger_flow_file), **overrides}, base=robot.folder
-        )
+        finger_flow = robot.finger_flow_with(overrides)
     except ConfigError as error:
         raise ConfigError(f"controller.finger_flow.{error}") from error
     controller = ControllerSpec(

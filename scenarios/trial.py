@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -206,8 +207,16 @@ def _controller(scenario: Scenario, ff: FingerFlow, x: FloatArray, rotation: Flo
     return ff
 
 
-def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None) -> dict[str, Any]:
-    """Run one trial; return its results row (and save its trajectory if a folder is given)."""
+def run_trial(
+    scenario: Scenario,
+    trial: int,
+    trajectory_dir: Path | None = None,
+    observer: Callable[[dict[str, Any]], None] | None = None,
+) -> dict[str, Any]:
+    """Run one trial; return its results row (and save its trajectory if a folder is given).
+    ``observer``, if given, is called every control tick with the trial's state (``t``,
+    ``q``, ``hand``, ``object``, ``x``, ``twist``; see the trajectory file) and the set-up
+    (``scene``, ``finger_flow``) on the first call: the live viewer's hook."""
     wall = time.perf_counter()
     spec = scenario.robot
     robot = PinocchioRobot(spec)
@@ -240,7 +249,7 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
     lost_time, released = 0.0, False
     fell = False
     record: dict[str, list[Any]] = {
-        k: [] for k in ("t", "q", "object", "hand", "x", "phase", "closing", "engaged", "touching")
+        k: [] for k in ("t", "q", "object", "hand", "x", "twist", "phase", "closing", "engaged", "touching")
     }
     next_record, end = 0.0, scenario.duration
     holder = 0
@@ -310,6 +319,19 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
                 plant.data.qvel[dof : dof + 3] += kick
         if scenario.kind in ("tabletop", "roly_poly") and truth[2, 2] < math.cos(math.radians(60)):
             fell = True
+        if observer is not None:
+            observer(
+                {
+                    "t": t,
+                    "q": q,
+                    "hand": hand,
+                    "object": truth,
+                    "x": x_true,
+                    "twist": None if out is None else out.hand_twist,
+                    "scene": setup.scene,
+                    "finger_flow": ff,
+                }
+            )
         plant.step(command.arm_velocity, command.finger_targets, steps=per_tick)
         if trajectory_dir is not None and t >= next_record:
             next_record += 1.0 / RECORD_RATE
@@ -318,6 +340,7 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
             record["object"].append(truth)
             record["hand"].append(hand)
             record["x"].append(x_true)
+            record["twist"].append(np.zeros(6) if out is None else np.asarray(out.hand_twist))
             record["phase"].append(sequence.phase.value)
             record["closing"].append(closing)
             record["engaged"].append(sequence.confirmation.engaged)
@@ -343,6 +366,12 @@ def run_trial(scenario: Scenario, trial: int, trajectory_dir: Path | None = None
         trajectory_dir.mkdir(parents=True, exist_ok=True)
         arrays: dict[str, Any] = {k: np.asarray(v) for k, v in record.items()}
         arrays["joint_names"] = np.array(spec.full_joints)
+        arrays["robot"] = np.array(spec.name)
+        b, table = setup.scene.bottle, setup.scene.table
+        assert b is not None
+        arrays["object_size"] = np.array([b.radius, b.height])
+        arrays["attractor"] = ff.attractor
+        arrays["table"] = np.array([] if table is None else [*table.position, table.height, table.radius])
         np.savez_compressed(trajectory_dir / f"trial_{trial:05d}.npz", **arrays)
     simulated = plant.time
     return {
