@@ -2,7 +2,8 @@
 """Set-up and entry points for a fresh machine with only python3.
 
     python3 dev.py run    # create .venv, install fingerflow[sim], run the main job (headless)
-    python3 dev.py test   # create .venv, install fingerflow[sim,dev], run ruff, mypy and pytest
+    python3 dev.py test   # create .venv, install fingerflow[sim,dev] (and Debian's chromium for the
+                          # browser tests), run ruff, mypy and pytest
 
 Extra arguments after the command go to the main job or to pytest.
 """
@@ -54,6 +55,26 @@ def typecheck_tree() -> None:
         (tree / name).symlink_to(ROOT / name)
 
 
+BROWSER = "/usr/bin/chromium"  # Debian's chromium: the browser tests drive it through Playwright
+
+
+def ensure_browser() -> None:
+    """Install Debian's chromium for the browser tests if it is missing (as root, or through
+    sudo); never Playwright's own download."""
+    if Path(BROWSER).exists():
+        return
+    apt = ["apt-get", "install", "-y", "-q", "--no-install-recommends", "chromium"]
+    if os.geteuid() != 0:
+        if shutil.which("sudo") is None:
+            raise SystemExit(f"the browser tests need chromium at {BROWSER}: run `apt-get install chromium` as root")
+        apt = ["sudo", *apt]
+    env = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
+    print("+", " ".join(apt), flush=True)
+    if subprocess.run(apt, env=env).returncode != 0:  # the package lists may be stale or absent
+        subprocess.run([*apt[: apt.index("apt-get")], "apt-get", "update", "-q"], env=env, check=True)
+        subprocess.run(apt, env=env, check=True)
+
+
 def main(argv: list[str]) -> int:
     if not argv or argv[0] not in ("run", "test"):
         print(__doc__)
@@ -65,6 +86,7 @@ def main(argv: list[str]) -> int:
             sh(str(BIN / MAIN_JOB[0]), *MAIN_JOB[1:], *rest)
         else:
             ensure_venv("sim,dev")
+            ensure_browser()
             sh(str(BIN / "ruff"), "check", ".")
             sh(str(BIN / "ruff"), "format", "--check", ".")
             typecheck_tree()

@@ -1,4 +1,3 @@
-"""Visualisation in meshcat and plots (installed as ``fingerflow.viz``).
-
-Planned (issue "Visualisation"). Nothing here yet.
-"""
+"""Visualisation (installed as ``fingerflow.viz``): the robot, the hand hull and the flow in
+meshcat, live during a run and in replay (also as a self-contained HTML page), and the
+paper's figures of the flow as plots."""

@@ -1,0 +1,41 @@
+"""Trial files are checked on load; a replay is written as a self-contained page."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fingerflow.viz import replay
+
+from fingerflow.cli import main
+
+
+def test_a_missing_or_corrupt_trial_file_is_a_clear_error(tmp_path: Path, trial_file: Path) -> None:
+    with pytest.raises(ValueError, match=r"trial file '.*nothing.npz' does not exist"):
+        replay.load(tmp_path / "nothing.npz")
+    junk = tmp_path / "junk.npz"
+    junk.write_bytes(b"not a zip file at all")
+    with pytest.raises(ValueError, match=r"is not a readable trial file"):
+        replay.load(junk)
+    with np.load(trial_file) as data:
+        arrays = {k: data[k] for k in data.files}
+    partial = tmp_path / "partial.npz"
+    np.savez(partial, **{k: v for k, v in arrays.items() if k != "hand"})
+    with pytest.raises(ValueError, match=r"lacks \['hand'\]"):
+        replay.load(partial)
+    arrays["x"] = arrays["x"][:, :2]
+    bent = tmp_path / "bent.npz"
+    np.savez(bent, **arrays)
+    with pytest.raises(ValueError, match=r"x has shape .*, expected"):
+        replay.load(bent)
+    assert main(["replay", str(tmp_path / "nothing.npz")]) == 2
+
+
+def test_the_html_page_is_self_contained(tmp_path: Path, trial_file: Path) -> None:
+    out = replay.write_html(replay.load(trial_file), tmp_path / "trial.html")
+    text = out.read_text()
+    assert "MeshCat.Viewer" in text and "handle_command_bytearray" in text
+    assert "<script src" not in text and "<link" not in text  # nothing to fetch
+    assert main(["replay", str(trial_file), "--html", str(tmp_path / "cli.html"), "--json"]) == 0
+    assert (tmp_path / "cli.html").stat().st_size > 1e5
