@@ -215,8 +215,8 @@ def run_trial(
 ) -> dict[str, Any]:
     """Run one trial; return its results row (and save its trajectory if a folder is given).
     ``observer``, if given, is called every control tick with the trial's state (``t``,
-    ``q``, ``hand``, ``object``, ``x``, ``twist``; see the trajectory file) and the set-up
-    (``scene``, ``finger_flow``) on the first call: the live viewer's hook."""
+    ``q``, ``hand``, ``object``, ``x``, ``twist``; see the trajectory file) and its set-up
+    (``scene``, ``finger_flow``): the live viewer's hook."""
     wall = time.perf_counter()
     spec = scenario.robot
     robot = PinocchioRobot(spec)
