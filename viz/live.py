@@ -1,4 +1,4 @@
-"""Stream a running trial to a live meshcat viewer (``fingerflow run SCENARIO --viz``).
+"""Stream running trials to a live meshcat viewer (``fingerflow run SCENARIO --viz``).
 
 A frame costs a few milliseconds (one ZMQ round trip per robot link, the hull's mesh), far
 more than a control tick, so frames are sent on a budget: at most ``rate`` frames per
@@ -23,7 +23,7 @@ class LiveView:
         self,
         spec: Any,
         rate: float = 30.0,
-        budget: float = 0.08,
+        budget: float = 0.04,
         shapes_every: int = 10,
         hidden: tuple[str, ...] = (),
         vis: meshcat.Visualizer | None = None,
@@ -41,6 +41,7 @@ class LiveView:
         self.wall_total = 0.0  # [s] of wall time over every trial
         self._started = 0.0
         self._next = 0.0
+        self._trial_frames = 0
 
     def url(self) -> str:
         return str(self.vis.url())
@@ -51,23 +52,28 @@ class LiveView:
         if self.scene is None or t == 0.0:  # a new trial: its own table and object
             if self.scene is not None:
                 self.wall_total += now - self._started
-            self.vis[TrialScene.root()].delete()
             scene = state["scene"]
-            self.scene = TrialScene(self.vis, self.spec, state["finger_flow"], scene.bottle, scene.table, self.hidden)
+            if self.scene is None:  # the robot's visuals are loaded once, for every trial
+                self.scene = TrialScene(
+                    self.vis, self.spec, state["finger_flow"], scene.bottle, scene.table, self.hidden
+                )
+            else:
+                self.scene.restart(state["finger_flow"], scene.bottle, scene.table)
             self.scene.draw_static()
             self.scene.look_at(state["object"][:3, 3])
-            now = time.perf_counter()  # building the scene is set-up, not streaming
-            self._started, self._next, self.spent = now, 0.0, 0.0
+            now = time.perf_counter()  # setting a trial up is not streaming
+            self._started, self._next, self.spent, self._trial_frames = now, 0.0, 0.0, 0
         if t < self._next or self.spent > self.budget * (now - self._started):
             return
         self._next = t + 1.0 / self.rate
         drawn = State(state["q"], state["hand"], state["object"], state["x"], state["twist"])
         self.scene.place(self.vis, drawn)
-        if self.frames % self.shapes_every == 0:
+        if self._trial_frames % self.shapes_every == 0:
             self.scene.draw_shapes(drawn)
         else:
             self.scene.extend_trail(drawn.x)
         self.frames += 1
+        self._trial_frames += 1
         cost = time.perf_counter() - now
         self.spent += cost
         self.spent_total += cost
@@ -76,4 +82,3 @@ class LiveView:
         """Count the last trial's wall time (call after the run)."""
         if self.scene is not None:
             self.wall_total += time.perf_counter() - self._started
-            self.scene = None

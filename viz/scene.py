@@ -108,9 +108,12 @@ class TrialScene:
         self._names = spec.full_joints
         self._trail: list[FloatArray] = []
 
-    @staticmethod
-    def root() -> str:
-        return ROOT
+    def restart(self, ff: FingerFlow, bottle: Bottle | None, table: Table | None) -> None:
+        """Show another trial: its Finger Flow, object and table (the robot stays loaded)."""
+        self.ff, self.bottle, self.table = ff, bottle, table
+        self._trail = []
+        for layer in ("table", "object", "hull", "flow", "twist", "trail"):
+            self.vis[layer_path(layer)].delete()
 
     def _to_pin(self, q: FloatArray) -> FloatArray:
         model = self._robot.model

@@ -113,7 +113,8 @@ def test_the_live_viewer_shows_a_streamed_trial_and_a_taken_port_moves_on(browse
         assert len(ports) == 2  # the second server found the first's port taken
         scenario = replace(load_scenario(SHIPPED["roly_poly"]), duration=2.5)
         view = LiveView(scenario.robot, vis=first)
-        run_trial(scenario, 0, None, view)
+        for trial in (0, 1):  # the second trial redraws its own table and object
+            run_trial(scenario, trial, None, view)
         view.finish()
         assert view.frames >= 2 and view.spent_total <= 0.1 * view.wall_total + 0.2
         page, errors = _open(browser, first.url())
