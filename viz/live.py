@@ -1,9 +1,10 @@
 """Stream running trials to a live meshcat viewer (``fingerflow run SCENARIO --viz``).
 
-A frame costs a few milliseconds (one ZMQ round trip per robot link, the hull's mesh), far
-more than a control tick, so frames are sent on a budget: at most ``rate`` frames per
-simulated second, and only while the time spent drawing stays below ``budget`` of the wall
-time since the trial started, so the simulation slows by no more than that share.
+A frame costs 15 ms (one ZMQ round trip per robot link) to 110 ms (with the hull's mesh and
+the flow lines), far more than a control tick, so frames are sent on a budget: at most
+``rate`` frames per simulated second, and only while the time spent drawing stays below
+``budget`` of the wall time since the trial started. The simulation slows by about that
+share plus each trial's set-up (its table and object; the robot is loaded once).
 """
 
 from __future__ import annotations
