@@ -44,6 +44,17 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
     return summary
 
 
+def cmd_study(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.scenarios.study import run_study
+
+    if args.trials is not None and args.trials < 1:
+        raise SystemExit(f"fingerflow study: --trials must be >= 1, got {args.trials}")
+    if args.workers < 1:
+        raise SystemExit(f"fingerflow study: --workers must be >= 1, got {args.workers}")
+    out = Path(args.out) if args.out else Path("results") / f"study_{args.name}"
+    return run_study(args.name, out, args.trials, args.seed, args.workers, progress=not args.no_progress)
+
+
 def register(sub: Any, bench: Any) -> None:
     p = add_command(
         sub, "run", "run a scenario's trials in MuJoCo (resumable) and summarise them", cmd_run, params=False
@@ -58,3 +69,12 @@ def register(sub: Any, bench: Any) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.add_argument("--viz", action="store_true", help="stream the trials to a live meshcat viewer (prints its URL)")
     p.add_argument("--viz-rate", type=float, default=30.0, help="live frames per simulated second at most")
+    p = add_command(
+        sub, "study", "run a study of the paper (table2) on the same starts per cell", cmd_study, params=False
+    )
+    p.add_argument("name", choices=["table2"], help="table2: PBVS, open-loop FF and FF on the roly-poly (Table 2)")
+    p.add_argument("--trials", type=int, default=None, help="trials per cell (default: the paper's, 294)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="parallel worker processes")
+    p.add_argument("--out", default=None, help="output folder (default: results/study_NAME)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
