@@ -99,6 +99,13 @@ class ArmModel:
         self.lower, self.upper, self.velocity_limit = lim.lower[index], lim.upper[index], lim.velocity[index]
         self.home = spec.home()[index]
 
+    def preferred(self, posture: FloatArray | None = None) -> FloatArray:
+        """A preferred posture of the active joints [rad] (``home`` by default), checked."""
+        out = self.home if posture is None else np.asarray(posture, dtype=np.float64)
+        if out.shape != (self.n,) or not np.all(np.isfinite(out)):
+            raise ValueError(f"posture must be {self.n} finite joint values, got {posture!r}")
+        return out
+
     def model_configuration(self, q: FloatArray) -> FloatArray:
         """``q`` (``active`` order) as this Pinocchio model's configuration vector."""
         q_pin = np.empty(self.n)
@@ -184,9 +191,7 @@ class DifferentialIK:
         n = self.arm.n
         if n < 4:
             raise ValueError(f"the IK needs at least 4 active joints (3 for the translation), got {n}")
-        self.posture = self.arm.home if posture is None else np.asarray(posture, dtype=np.float64)
-        if self.posture.shape != (n,) or not np.all(np.isfinite(self.posture)):
-            raise ValueError(f"posture must be {n} finite joint values, got {posture!r}")
+        self.posture = self.arm.preferred(posture)
         self.solver_name = self.params.solver
         self._qp: QPSolver = make_solver(self.params.solver, n + 1, 3)
         self._soft: QPSolver = make_solver(self.params.solver, n, 0)

@@ -41,7 +41,7 @@ class PseudoInverseIK:
         self.params = params or IKParams.default()
         self.arm = ArmModel(robot, frame, active)
         self.translation_only = translation_only
-        self.posture = self.arm.home if posture is None else np.asarray(posture, dtype=np.float64)
+        self.posture = self.arm.preferred(posture)
 
     def solve(self, q: FloatArray, twist: FloatArray, null_velocity: FloatArray | None = None) -> IKResult:
         """``q̇_{a,r}``; ``null_velocity`` defaults to the posture task ``K_p (q_pref - q)``."""

@@ -27,6 +27,15 @@ class Limits:
     effort: FloatArray
 
 
+def load_geometry(spec: RobotSpec, model: pin.Model, kind: pin.GeometryType) -> pin.GeometryModel:
+    """The robot's collision or visual geometry from its URDF (meshes found through its package
+    folders)."""
+    dirs = [str(p) for p in spec.package_dirs]
+    if dirs:
+        return pin.buildGeomFromUrdf(model, str(spec.urdf), kind, package_dirs=dirs)
+    return pin.buildGeomFromUrdf(model, str(spec.urdf), kind)
+
+
 class _Chain:
     """A Pinocchio model with the index of each of our joints in its ``q``."""
 
@@ -69,13 +78,7 @@ class PinocchioRobot:
     def __init__(self, spec: RobotSpec) -> None:
         self.spec = spec
         model = pin.buildModelFromUrdf(str(spec.urdf))
-        dirs = [str(p) for p in spec.package_dirs]
-        kind = pin.GeometryType.COLLISION
-        self.collision = (
-            pin.buildGeomFromUrdf(model, str(spec.urdf), kind, package_dirs=dirs)
-            if dirs
-            else pin.buildGeomFromUrdf(model, str(spec.urdf), kind)
-        )
+        self.collision = load_geometry(spec, model, pin.GeometryType.COLLISION)
         self.full = _Chain(model, spec.full_joints)
         locked = [model.getJointId(n) for n in spec.arm_locked]
         reference = self.full.to_pin(spec.home())

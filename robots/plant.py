@@ -54,6 +54,8 @@ class Plant:
                 for b in range(self.model.nbody)
             ]
         )
+        self._is_hand = np.zeros(self.model.nbody, dtype=bool)
+        self._is_hand[list(self.index.hand_bodies)] = True
         self.reset(robot.home())
 
     @property
@@ -157,6 +159,17 @@ class Plant:
             mujoco.mj_mulJacTVec(self.model, self.data, result, forces)
         out: FloatArray = result[self.index.dof]
         return out
+
+    def hand_link_touching(self, body: int) -> str | None:
+        """The first hand link (in contact order) touching body ``body`` (an id), or ``None``."""
+        n = self.data.ncon
+        if n == 0:
+            return None
+        a = self.model.geom_bodyid[self.data.contact.geom1[:n]]
+        b = self.model.geom_bodyid[self.data.contact.geom2[:n]]
+        other = np.where(a == body, b, np.where(b == body, a, 0))  # 0, the world, is not the hand
+        hits = np.flatnonzero(self._is_hand[other])
+        return str(self.model.body(int(other[hits[0]])).name) if hits.size else None
 
     def finger_torques(self, touching: str | None = None) -> FloatArray:
         """``τ_ext`` of the finger joints [N m] (grasp confirmation, Sec. 6)."""

@@ -285,7 +285,7 @@ def run_trial(
         closing = out.closing if out is not None else 0.0
         if sequence.phase is Phase.APPROACH:
             closest = min(closest, float(np.linalg.norm(x_true - ff.attractor)))
-        link = _touching_link(plant, bottle_id) if sequence.phase is Phase.APPROACH else None
+        link = plant.hand_link_touching(bottle_id) if sequence.phase is Phase.APPROACH else None
         if link is not None and first_touch is None:
             seen_x = x if estimate.pose is not None else None
             first_touch = {
@@ -400,18 +400,6 @@ def hand_start_x(setup: Setup, robot: PinocchioRobot, scenario: Scenario) -> Flo
     assert setup.scene.bottle is not None
     out: FloatArray = hand[:3, :3].T @ (np.asarray(setup.scene.bottle.position) - hand[:3, 3])
     return out
-
-
-def _touching_link(plant: Plant, body: int) -> str | None:
-    """The first hand link in contact with a body, or ``None``."""
-    hand = set(plant.index.hand_bodies)
-    for c in plant.data.contact[: plant.data.ncon]:
-        a, b = int(plant.model.geom_bodyid[c.geom1]), int(plant.model.geom_bodyid[c.geom2])
-        if a == body and b in hand:
-            return str(plant.model.body(b).name)
-        if b == body and a in hand:
-            return str(plant.model.body(a).name)
-    return None
 
 
 def _spin(pose: FloatArray) -> float:

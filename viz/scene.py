@@ -16,6 +16,7 @@ import meshcat
 import meshcat.geometry as g
 import numpy as np
 import pinocchio as pin
+from fingerflow.robots.pinocchio_model import PinocchioRobot, load_geometry
 from fingerflow.robots.scene import Bottle, Table
 from fingerflow.robots.spec import RobotSpec
 from pinocchio.visualize import MeshcatVisualizer
@@ -94,18 +95,12 @@ class TrialScene:
             layer_path(layer)
         self.vis, self.spec, self.ff, self.bottle, self.table = vis, spec, ff, bottle, table
         self.hidden = hidden
-        model = pin.buildModelFromUrdf(str(spec.urdf))
-        dirs = [str(p) for p in spec.package_dirs]
-        kind = pin.GeometryType.VISUAL
-        visual = (
-            pin.buildGeomFromUrdf(model, str(spec.urdf), kind, package_dirs=dirs)
-            if dirs
-            else pin.buildGeomFromUrdf(model, str(spec.urdf), kind)
-        )
-        self._robot = MeshcatVisualizer(model, None, visual)
+        chain = PinocchioRobot(spec).full
+        visual = load_geometry(spec, chain.model, pin.GeometryType.VISUAL)
+        self._robot = MeshcatVisualizer(chain.model, None, visual)
         self._robot.initViewer(viewer=vis)
         self._robot.loadViewerModel(rootNodeName=layer_path("robot"), visual_color=[0.75, 0.75, 0.78, 1.0])
-        self._names = spec.full_joints
+        self._to_pin = chain.to_pin  # the full joint vector as Pinocchio's configuration
         self._trail: list[FloatArray] = []
 
     def restart(self, ff: FingerFlow, bottle: Bottle | None, table: Table | None) -> None:
@@ -114,13 +109,6 @@ class TrialScene:
         self._trail = []
         for layer in ("table", "object", "hull", "flow", "twist", "trail"):
             self.vis[layer_path(layer)].delete()
-
-    def _to_pin(self, q: FloatArray) -> FloatArray:
-        model = self._robot.model
-        out = np.array(pin.neutral(model), dtype=np.float64)
-        for name, value in zip(self._names, q, strict=True):
-            out[model.joints[model.getJointId(name)].idx_q] = value
-        return out
 
     def draw_static(self) -> None:
         """The objects that do not change shape: table, object, attractor, axes of ``{H}``."""
