@@ -2,7 +2,7 @@
 """Set-up and entry points for a fresh machine with only python3.
 
     python3 dev.py run    # create .venv, install fingerflow[sim], run the main job (headless)
-    python3 dev.py test   # create .venv, install fingerflow[sim,dev] (and Debian's chromium for the
+    python3 dev.py test   # create .venv, install fingerflow[sim,cluster,dev] (and Debian's chromium for the
                           # browser tests), run ruff, mypy and pytest
 
 Extra arguments after the command go to the main job or to pytest.
@@ -85,7 +85,7 @@ def main(argv: list[str]) -> int:
             ensure_venv("sim")
             sh(str(BIN / MAIN_JOB[0]), *MAIN_JOB[1:], *rest)
         else:
-            ensure_venv("sim,dev")
+            ensure_venv("sim,cluster,dev")
             ensure_browser()
             sh(str(BIN / "ruff"), "check", ".")
             sh(str(BIN / "ruff"), "format", "--check", ".")

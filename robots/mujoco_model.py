@@ -93,9 +93,12 @@ def build_model(robot: RobotSpec, scene: Scene | None = None) -> tuple[mujoco.Mj
             body.gravcomp = 1.0
     hand_names = _hand_body_names(spec, robot)
     pads = robot.plant.pads
+    friction = list(pads.friction)
+    if scene is not None and scene.bottle is not None and scene.bottle.hand_friction is not None:
+        friction[0] = scene.bottle.hand_friction  # the one object the hand touches
     for geom in spec.geoms:
         if geom.parent.name in hand_names:
-            geom.friction = list(pads.friction)
+            geom.friction = friction
             geom.solref = list(pads.solref)
             geom.solimp = list(pads.solimp)
             geom.condim = 4

@@ -47,7 +47,12 @@ class Bottle:
     Attributes:
         position: centre of the cylinder [m] in the world; orientation: its rotation matrix
             (the bottle's axis is its z axis), upright by default.
-        radius, height [m]; mass [kg]; friction: sliding friction coefficient.
+        radius, height [m]; mass [kg]; friction: sliding friction coefficient (against the
+            table; against the hand the pads' own, see ``hand_friction``).
+        hand_friction: sliding friction coefficient between this bottle and the hand's pads,
+            or ``None`` for the pads' own (``plant.pads.friction`` of the robot file): the
+            pads' parameters win in every hand contact, so the bottle's ``friction`` alone
+            does not reach them (Table 3 varies both).
         com_offset: centre of mass along the bottle's axis from its centre [m].
         round_base: the bottom is a hemisphere of the bottle's radius instead of a flat disc;
             with the centre of mass below the hemisphere's centre (``com_offset <
@@ -65,6 +70,7 @@ class Bottle:
     friction: float = 0.8
     com_offset: float = 0.0
     round_base: bool = False
+    hand_friction: float | None = None
     rope_anchor: tuple[float, float, float] | None = None
     rope_length: float | None = None
 
@@ -83,6 +89,8 @@ class Bottle:
             raise ValueError(
                 f"bottle.round_base needs height > 2 radius, got height {self.height} and radius {self.radius}"
             )
+        if self.hand_friction is not None:
+            _positive("bottle.hand_friction", self.hand_friction)
         if self.rope_anchor is not None:
             as_array("bottle.rope_anchor", self.rope_anchor, (3,))
         if self.rope_length is not None:

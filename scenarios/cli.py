@@ -1,4 +1,5 @@
-"""``fingerflow run SCENARIO.yaml`` (an entry point of the ``fingerflow.commands`` group)."""
+"""``fingerflow run SCENARIO`` and ``fingerflow study NAME`` (entry points of the
+``fingerflow.commands`` group)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,8 @@ from pathlib import Path
 from typing import Any
 
 from fingerflow.cli import add_command
+
+STUDY_NAMES = ("table2", "table3", "table4")  # scenarios/studies/NAME.yaml
 
 
 def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
@@ -22,8 +25,9 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
     )
     if args.trials is not None and args.trials < 1:
         raise SystemExit(f"fingerflow run: --trials must be >= 1, got {args.trials}")
-    if args.workers < 1:
-        raise SystemExit(f"fingerflow run: --workers must be >= 1, got {args.workers}")
+    if args.viz and args.cluster is not None:
+        raise SystemExit("fingerflow run: --viz runs the trials in this process, it cannot take --cluster")
+    engine = _engine(args, "fingerflow run")
     observer = None
     if args.viz:  # the live viewer: trials in this process, streamed to meshcat
         from fingerflow.viz.live import LiveView
@@ -31,7 +35,7 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
         observer = LiveView(scenario.robot, rate=args.viz_rate)
         print(f"live view at {observer.url()}", flush=True)
     try:
-        summary = run_scenario(scenario, workers=args.workers, progress=not args.no_progress, observer=observer)
+        summary = run_scenario(scenario, progress=not args.no_progress, observer=observer, engine=engine)
     finally:
         if observer is not None:
             from fingerflow.viz.window import stop
@@ -44,15 +48,34 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
     return summary
 
 
+def _engine(args: argparse.Namespace, command: str) -> Any:
+    from fingerflow.scenarios.engine import engine_for
+
+    if args.workers < 1:
+        raise SystemExit(f"{command}: --workers must be >= 1, got {args.workers}")
+    return engine_for(args.workers, args.cluster)
+
+
 def cmd_study(args: argparse.Namespace) -> dict[str, Any]:
     from fingerflow.scenarios.study import run_study
 
     if args.trials is not None and args.trials < 1:
         raise SystemExit(f"fingerflow study: --trials must be >= 1, got {args.trials}")
-    if args.workers < 1:
-        raise SystemExit(f"fingerflow study: --workers must be >= 1, got {args.workers}")
+    engine = _engine(args, "fingerflow study")
     out = Path(args.out) if args.out else Path("results") / f"study_{args.name}"
-    return run_study(args.name, out, args.trials, args.seed, args.workers, progress=not args.no_progress)
+    return run_study(args.name, out, args.trials, args.seed, progress=not args.no_progress, engine=engine)
+
+
+def _add_engine(p: Any) -> None:
+    p.add_argument(
+        "--workers", type=int, default=os.cpu_count() or 1, help="parallel worker processes (default: every core)"
+    )
+    p.add_argument(
+        "--cluster",
+        default=None,
+        metavar="ADDRESS",
+        help="run the trials on the Dask scheduler at ADDRESS (tcp://host:8786) instead of local workers",
+    )
 
 
 def register(sub: Any, bench: Any) -> None:
@@ -62,19 +85,22 @@ def register(sub: Any, bench: Any) -> None:
     p.add_argument("scenario", help="a scenario YAML, or a shipped one by name (tabletop, roly_poly, ...)")
     p.add_argument("--trials", type=int, default=None, help="override the file's number of trials")
     p.add_argument("--seed", type=int, default=None)
-    p.add_argument(
-        "--workers", type=int, default=os.cpu_count() or 1, help="parallel worker processes (default: every core)"
-    )
+    _add_engine(p)
     p.add_argument("--out", default=None, help="output folder (default: the file's)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.add_argument("--viz", action="store_true", help="stream the trials to a live meshcat viewer (prints its URL)")
     p.add_argument("--viz-rate", type=float, default=30.0, help="live frames per simulated second at most")
     p = add_command(
-        sub, "study", "run a study of the paper (table2) on the same starts per cell", cmd_study, params=False
+        sub, "study", "run a study of the paper (Tables 2-4): its cells on the same starts", cmd_study, params=False
     )
-    p.add_argument("name", choices=["table2"], help="table2: PBVS, open-loop FF and FF on the roly-poly (Table 2)")
-    p.add_argument("--trials", type=int, default=None, help="trials per cell (default: the paper's, 294)")
+    p.add_argument(
+        "name",
+        choices=list(STUDY_NAMES),
+        help="table2: PBVS, open-loop FF and FF (294 trials); table3: bottle diameter x friction (60); "
+        "table4: hull thickness and thumb coverage (102)",
+    )
+    p.add_argument("--trials", type=int, default=None, help="trials per cell (default: the paper's)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="parallel worker processes")
+    _add_engine(p)
     p.add_argument("--out", default=None, help="output folder (default: results/study_NAME)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")

@@ -75,3 +75,35 @@ def plot_run(folder: Path, rows: list[dict[str, Any]], attractor_height: float =
     plt.close(fig)
     written.append(path)
     return written
+
+
+def plot_study(path: Path, cells: dict[str, list[dict[str, Any]]], title: str = "") -> Path:
+    """One Fig. 28-style panel per cell: each trial's object start in the start hand frame
+    (x1-x3 plane, x3 > 0 palmar), coloured by outcome."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = max(len(cells), 1)
+    fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.9), sharex=True, sharey=True, squeeze=False)
+    for ax, (name, rows) in zip(axes[0], cells.items(), strict=False):
+        wins = sum(1 for r in rows if r["outcome"] == "success")
+        for outcome, colour in COLOURS.items():
+            chosen = np.array([r["start_x"] for r in rows if r["outcome"] == outcome]).reshape(-1, 3)
+            if len(chosen):
+                ax.scatter(chosen[:, 0], chosen[:, 2], s=10, c=colour, label=f"{outcome} ({len(chosen)})")
+        ax.plot([0], [0], "k+", markersize=8)
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_title(f"{name}: {wins}/{len(rows)}", fontsize=9)
+        ax.set_xlabel("x1 [m]")
+        ax.set_aspect("equal")
+        ax.legend(fontsize=6, loc="lower left")
+    axes[0][0].set_ylabel("x3 [m]")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

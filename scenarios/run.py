@@ -10,7 +10,6 @@ already there. The summary goes to ``<output>/summary.json``; trajectories to
 from __future__ import annotations
 
 import json
-import multiprocessing
 import sys
 import time
 from collections.abc import Callable, Iterator
@@ -18,22 +17,11 @@ from pathlib import Path
 from typing import Any
 
 from fingerflow.robots.pinocchio_model import PinocchioRobot
+from fingerflow.scenarios.engine import Engine, LocalPool, TrialResult, trajectory_name, trial_task
 from fingerflow.scenarios.plots import plot_run
 from fingerflow.scenarios.results import ResultsFile, summarise
 from fingerflow.scenarios.spec import Scenario
-from fingerflow.scenarios.trial import draw_setup, run_trial
-
-_SCENARIO: Scenario | None = None  # the worker processes' copy
-
-
-def _init(scenario: Scenario) -> None:
-    global _SCENARIO
-    _SCENARIO = scenario
-
-
-def _one(trial: int, observer: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
-    assert _SCENARIO is not None
-    return run_trial(_SCENARIO, trial, _SCENARIO.output / "trajectories", observer)
+from fingerflow.scenarios.trial import draw_setup
 
 
 def _progress(done: int, total: int, started: float, stream: Any) -> None:
@@ -50,8 +38,12 @@ def run_scenario(
     progress: bool = True,
     plots: bool = True,
     observer: Callable[[dict[str, Any]], None] | None = None,
+    engine: Engine | None = None,
 ) -> dict[str, Any]:
-    """Run the trials not yet in the results file; return the summary of all of them. An
+    """Run the trials not yet in the results file; return the summary of all of them.
+
+    The trials run on ``engine`` (default: a :class:`LocalPool` of ``workers`` processes;
+    a :class:`~fingerflow.scenarios.engine.DaskCluster` runs them on a cluster). An
     ``observer`` (the live viewer) sees every tick of every trial, so trials then run in
     this process, one after another."""
     results = ResultsFile(scenario.output / "results.jsonl")
@@ -63,25 +55,19 @@ def run_scenario(
     done = scenario.trials - len(pending)
     if progress:
         _progress(done, scenario.trials, started, stream)
-    rows: Iterator[dict[str, Any]]
-    if workers > 1 and len(pending) > 1 and observer is None:
-        context = multiprocessing.get_context("spawn")  # no fork of MuJoCo/Pinocchio state
-        pool = context.Pool(workers, initializer=_init, initargs=(scenario,))
-        rows = pool.imap_unordered(_one, pending)
+    finished: Iterator[TrialResult]
+    if observer is not None:
+        finished = (trial_task(scenario, k, observer) for k in pending)
     else:
-        pool = None
-        _init(scenario)
-        rows = (_one(k, observer) for k in pending)
-    try:
-        for row in rows:
-            results.append(row)
-            done += 1
-            if progress:
-                _progress(done, scenario.trials, started, stream)
-    finally:
-        if pool is not None:
-            pool.terminate()
-            pool.join()
+        finished = (engine or LocalPool(workers)).run(scenario, pending)
+    trajectories = scenario.output / "trajectories"
+    trajectories.mkdir(parents=True, exist_ok=True)
+    for row, trajectory in finished:
+        (trajectories / trajectory_name(row["trial"])).write_bytes(trajectory)
+        results.append(row)
+        done += 1
+        if progress:
+            _progress(done, scenario.trials, started, stream)
     if progress:
         stream.write("\n")
     all_rows = [r for r in results.rows() if r["trial"] < scenario.trials]

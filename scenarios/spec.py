@@ -12,6 +12,7 @@
       ik: {solver: daqp}        # any field of controllers/ik.yaml
       finger_flow: {}           # any Finger Flow field over the robot's (the paper's by default)
     object: {radius: 0.025, height: 0.3, mass: 0.5, friction: 0.8, com_offset: 0.0, round_base: false}
+                                # hand_friction: against the hand's pads (default: the pads')
     tracker: {rate_hz: 30}      # any field of the tracker model
     sequence: {}                # any field of controllers/sequence.yaml
     torque_source: external     # external: every contact outside the robot (the paper's
@@ -40,6 +41,7 @@ KINDS = ("tabletop", "swinging_bottle", "handover", "roly_poly")
 HERE = Path(__file__).resolve().parent
 SHIPPED = {kind: HERE / f"{kind}.yaml" for kind in KINDS}  # one scenario file per kind
 CONTROLLERS = ("ff", "pbvs", "open_loop_ff")
+START_REGIONS = ("any", "cone", "thumb")
 
 # Each kind's set-up fields and defaults (lengths in m, speeds in m/s, times in s).
 SETUPS: dict[str, dict[str, Any]] = {
@@ -66,6 +68,12 @@ SETUPS: dict[str, dict[str, Any]] = {
         "side": "both",  # palmar | dorsal | both (the hand's side facing the object at the start)
         "initial_speed": [0.1, 0.4],  # horizontal speed given to the cylinder [m/s]
         "start_distance": [0.25, 0.4],
+        # where in {H} the object starts: anywhere on the chosen side; "cone": in D_0, the cone
+        # above the palm where the flow is linear (Table 3); "thumb": outside D_0 within
+        # thumb_sector [deg] of the hull's thumb knot, where the reach risks a thumb
+        # collision (Table 4). Both are judged on the robot's own hull in the hand cage.
+        "start_region": "any",
+        "thumb_sector": 45.0,
         # a pedestal under the cylinder, at the height of its base: small, so that the arm
         # reaching around it from below (dorsal starts) does not run into its top
         "table_radius": 0.1,
@@ -130,7 +138,11 @@ def _setup(kind: str, data: Any) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key, default in defaults.items():
         if isinstance(default, str):
-            choices = {"mode": ("cooperative", "adversarial"), "side": ("palmar", "dorsal", "both")}[key]
+            choices = {
+                "mode": ("cooperative", "adversarial"),
+                "side": ("palmar", "dorsal", "both"),
+                "start_region": START_REGIONS,
+            }[key]
             out[key] = f.text(key, choices, default)
         elif isinstance(default, list):
             out[key] = [float(v) for v in f.vector(key, len(default), default)]
@@ -164,6 +176,9 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
         if key != "round_base"
     }
     round_base = o.flag("round_base", bool(defaults["round_base"]))
+    hand_friction = (
+        None if o.raw("hand_friction", None) is None else o.number("hand_friction", minimum=0.0, exclusive=True)
+    )
     o.done()
     try:
         bottle = Bottle(
@@ -173,6 +188,7 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
             friction=values["friction"],
             com_offset=values["com_offset"],
             round_base=round_base,
+            hand_friction=hand_friction,
         )
     except ValueError as error:
         raise ConfigError(f"object: {error}") from error

@@ -1,62 +1,225 @@
-"""Studies: several scenarios (cells) run on the same starts and reported side by side with
-the paper's numbers (``fingerflow study NAME``).
+"""Studies of the paper (``fingerflow study NAME``): several scenarios, the *cells*, run on
+the same trials and reported beside the paper's numbers.
 
-``table2`` (Sec. 6.4.1, Table 2): the roly-poly scenario with PBVS, open-loop FF and FF, the
-same trials (so the same seeds and starts) for every method, split by the object's start
-side. Each cell is an ordinary scenario run in its own folder, so a study resumes, runs in
-parallel and keeps every finished trial like any ``fingerflow run``.
+A study file (``scenarios/studies/<name>.yaml``) names a scenario, the trials per cell and
+each cell's changes to it::
+
+    title: "Table 4: ..."
+    scenario: roly_poly          # a shipped scenario, or a file relative to the study's
+    trials: 102                  # per cell (``--trials`` shrinks it)
+    overrides: {setup: {...}}    # over the scenario file, for every cell
+    cells:
+      thumb_partial:
+        overrides: {...}         # over the scenario file, for this cell
+        hull: {knots: {thumb: {lengths: [0.03, 0.03, 0.024]}}}  # over the robot's hull file
+        paper: {rate: 0.64, difference: -0.34}   # or {dorsal: [s, n], palmar: ..., total: ...}
+
+Mappings merge key by key; a hull's ``knots`` merge by knot name. Every cell is an ordinary
+scenario run in ``<out>/<cell>``: it resumes, runs its trials on the chosen engine (local
+processes or a Dask cluster) and keeps every finished trial. Trial ``k`` has the seed
+``[seed, k]`` in every cell, so cells that differ only in the controller or the hull start
+from the same poses (the paper's protocol for Tables 2 and 4).
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+import copy
+import json
+import sys
+import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from fingerflow.scenarios.engine import Engine
+from fingerflow.scenarios.results import ResultsFile, wilson_interval
 from fingerflow.scenarios.run import run_scenario
-from fingerflow.scenarios.spec import SHIPPED, Scenario, load_scenario
+from fingerflow.scenarios.spec import SHIPPED, Scenario, scenario_from_dict
 
-# The paper's Table 2: (successes, trials) by start side.
-PAPER_TABLE2 = {
-    "pbvs": {"dorsal": (0, 134), "palmar": (62, 160), "total": (62, 294)},
-    "open_loop_ff": {"dorsal": (30, 134), "palmar": (49, 160), "total": (79, 294)},
-    "ff": {"dorsal": (134, 134), "palmar": (159, 160), "total": (293, 294)},
-}
+from fingerflow._yaml import ConfigError, Fields, load_mapping
 
-
-def table2_cells(trials: int = 294, seed: int = 0) -> dict[str, Scenario]:
-    """One roly-poly scenario per method, identical but for the controller."""
-    base = load_scenario(SHIPPED["roly_poly"]).with_trials(trials=trials, seed=seed)
-    return {kind: replace(base, controller=replace(base.controller, kind=kind)) for kind in PAPER_TABLE2}
+HERE = Path(__file__).resolve().parent / "studies"
+STUDIES = {name: HERE / f"{name}.yaml" for name in ("table2", "table3", "table4")}
+SIDES = ("dorsal", "palmar")
 
 
-STUDIES = {"table2": (table2_cells, PAPER_TABLE2)}
+@dataclass(frozen=True)
+class Cell:
+    """One scenario of a study and the paper's result for it (``{side: (s, n)}`` counts,
+    and/or ``rate`` and ``difference`` to a baseline cell, as the paper reports them)."""
+
+    name: str
+    scenario: Scenario
+    paper: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class Study:
+    name: str
+    title: str
+    trials: int
+    cells: tuple[Cell, ...]
+
+
+def merge(base: Any, over: Any) -> Any:
+    """``over`` on ``base``: mappings merged key by key, anything else replaced."""
+    if isinstance(base, dict) and isinstance(over, dict):
+        out = dict(base)
+        for key, value in over.items():
+            out[key] = merge(base.get(key), value)
+        return out
+    return copy.deepcopy(over)
+
+
+def merge_hull(hull: dict[str, Any], over: dict[str, Any], where: str) -> dict[str, Any]:
+    """A hull mapping with ``over``'s fields; ``over["knots"]`` maps knot names to fields."""
+    out = merge(hull, {k: v for k, v in over.items() if k != "knots"})
+    knots = over.get("knots", {})
+    if not isinstance(knots, dict):
+        raise ConfigError(f"{where}.knots: must map knot names to fields, got {knots!r}")
+    names = [k.get("name") for k in hull["knots"]]
+    for name, fields in knots.items():
+        if name not in names:
+            raise ConfigError(f"{where}.knots.{name}: no such knot, the hull has {names}")
+        if not isinstance(fields, dict):
+            raise ConfigError(f"{where}.knots.{name}: must be a mapping, got {fields!r}")
+    out["knots"] = [merge(k, knots.get(k["name"], {})) for k in hull["knots"]]
+    return dict(out)
+
+
+def _paper(data: Any, where: str) -> dict[str, Any]:
+    f = Fields(data if data is not None else {}, where)
+    out: dict[str, Any] = {}
+    for key in (*SIDES, "total"):
+        if f.has(key):
+            counts = f.vector(key, 2)
+            if not 0 <= counts[0] <= counts[1] or counts[1] < 1:
+                raise ConfigError(f"{f.where(key)}: must be [successes, trials], got {counts.tolist()}")
+            out[key] = (int(counts[0]), int(counts[1]))
+    if f.has("rate"):
+        out["rate"] = f.number("rate", minimum=0.0, maximum=1.0)
+    if f.has("difference"):
+        out["difference"] = f.number("difference", minimum=-1.0, maximum=1.0)
+    f.done()
+    return out
+
+
+def load_study(path: str | Path, trials: int | None = None, seed: int = 0) -> Study:
+    """Read and validate a study file; every error names the field."""
+    file = Path(path)
+    f = Fields(load_mapping(file), "")
+    name = file.stem
+    title = str(f.raw("title", name))
+    reference = str(f.raw("scenario"))
+    scenario_file = SHIPPED.get(reference, file.parent / reference)
+    if not scenario_file.exists():
+        raise ConfigError(f"scenario: no such scenario {reference!r} (shipped: {list(SHIPPED)})")
+    count = f.number("trials", minimum=1)
+    if count != int(count):
+        raise ConfigError(f"trials: must be a whole number, got {count!r}")
+    per_cell = int(count) if trials is None else trials
+    if per_cell < 1:
+        raise ConfigError(f"trials: must be >= 1, got {per_cell}")
+    base = merge(load_mapping(scenario_file), _mapping(f, "overrides"))
+    cells_data = _mapping(f, "cells")
+    if not cells_data:
+        raise ConfigError("cells: a study needs at least one cell")
+    f.done()
+    cells = []
+    for cell_name, raw in cells_data.items():
+        where = f"cells.{cell_name}"
+        c = Fields(raw if raw is not None else {}, where)
+        data = merge(base, _mapping(c, "overrides"))
+        hull = _mapping(c, "hull")
+        paper = _paper(c.raw("paper", {}), f"{where}.paper")
+        c.done()
+        try:
+            if hull:
+                data = merge(data, {"controller": {"finger_flow": {"hull": _hull_over(data, hull, f"{where}.hull")}}})
+            scenario = scenario_from_dict(data, scenario_file.parent, f"{name}_{cell_name}")
+        except ConfigError as error:
+            raise ConfigError(f"{where}: {error}") from error
+        cells.append(Cell(cell_name, scenario.with_trials(trials=per_cell, seed=seed), paper))
+    return Study(name=name, title=title, trials=per_cell, cells=tuple(cells))
+
+
+def _hull_over(scenario: dict[str, Any], over: dict[str, Any], where: str) -> dict[str, Any]:
+    """The robot's hull file (or the scenario's hull mapping) with ``over`` applied."""
+    from fingerflow.robots.spec import load_spec
+
+    robot = load_spec(str(scenario.get("robot", "neodavid")))
+    own = load_mapping(robot.finger_flow_file)
+    hull = scenario.get("controller", {}).get("finger_flow", {}).get("hull", own.get("hull"))
+    if isinstance(hull, str):
+        hull = load_mapping(robot.folder / hull)
+    if not isinstance(hull, dict):
+        raise ConfigError(f"{where}: the robot's hull is not a file or a mapping, got {hull!r}")
+    return merge_hull(hull, over, where)
+
+
+def _mapping(f: Fields, key: str) -> dict[str, Any]:
+    raw = f.raw(key, {})
+    if raw is None:
+        return {}
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{f.where(key)}: must be a mapping, got {raw!r}")
+    return dict(raw)
+
+
+def cell_figures(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """A cell's successes and trials, overall and by start side, with the 95 % interval."""
+    wins = sum(1 for r in rows if r["outcome"] == "success")
+    failures: dict[str, int] = {}
+    for r in rows:
+        if r["outcome"] != "success":
+            failures[r["outcome"]] = failures.get(r["outcome"], 0) + 1
+    out: dict[str, Any] = {
+        "successes": wins,
+        "trials": len(rows),
+        "success_rate": wins / len(rows) if rows else 0.0,
+        "ci95": list(wilson_interval(wins, len(rows))),
+        "failures": dict(sorted(failures.items())),
+    }
+    for side in SIDES:
+        chosen = [r for r in rows if r.get("region") == side]
+        out[side] = {"successes": sum(1 for r in chosen if r["outcome"] == "success"), "trials": len(chosen)}
+    return out
 
 
 def run_study(
-    name: str, out: Path, trials: int | None = None, seed: int = 0, workers: int = 1, progress: bool = True
+    name: str,
+    out: Path,
+    trials: int | None = None,
+    seed: int = 0,
+    workers: int = 1,
+    progress: bool = True,
+    engine: Engine | None = None,
 ) -> dict[str, Any]:
     """Run (or resume) every cell of a study into ``out/<cell>``; return each cell's
-    successes and trials by side, with the paper's beside them."""
+    figures beside the paper's, and write them to ``out/study.json`` with a Fig. 28-style
+    scatter of every cell (``out/outcomes.png``)."""
     if name not in STUDIES:
         raise ValueError(f"study must be one of {list(STUDIES)}, got {name!r}")
-    make, paper = STUDIES[name]
-    cells = make(seed=seed) if trials is None else make(trials=trials, seed=seed)
-    figures: dict[str, Any] = {"study": name, "seed": seed}
-    for cell, scenario in cells.items():
-        summary = run_scenario(scenario.with_trials(output=out / cell), workers=workers, progress=progress)
-        regions = summary["by_region"]
-        figures[cell] = {
-            "successes": summary["successes"],
-            "trials": summary["trials"],
-            "ci95": summary["ci95"],
-            **{
-                side: {
-                    "successes": regions.get(side, {}).get("successes", 0),
-                    "trials": regions.get(side, {}).get("trials", 0),
-                }
-                for side in ("dorsal", "palmar")
-            },
-            "paper": {side: {"successes": s, "trials": n} for side, (s, n) in paper[cell].items()},
-        }
+    study = load_study(STUDIES[name], trials, seed)
+    figures: dict[str, Any] = {"study": name, "title": study.title, "seed": seed, "trials_per_cell": study.trials}
+    all_rows: dict[str, list[dict[str, Any]]] = {}
+    for cell in study.cells:
+        if progress:
+            sys.stderr.write(f"{name} / {cell.name}\n")
+        started = time.perf_counter()
+        scenario = cell.scenario.with_trials(output=out / cell.name)
+        run_scenario(scenario, workers=workers, progress=progress, engine=engine)
+        rows = [r for r in ResultsFile(scenario.output / "results.jsonl").rows() if r["trial"] < study.trials]
+        all_rows[cell.name] = rows
+        paper = {k: ({"successes": v[0], "trials": v[1]} if isinstance(v, tuple) else v) for k, v in cell.paper.items()}
+        figures[cell.name] = {**cell_figures(rows), "paper": paper, "wall_s": time.perf_counter() - started}
+    baseline = study.cells[0].name
+    if any("difference" in c.paper for c in study.cells):  # Table 4: each hull against the first cell
+        for cell in study.cells:
+            figures[cell.name]["difference"] = figures[cell.name]["success_rate"] - figures[baseline]["success_rate"]
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "study.json").write_text(json.dumps(figures, indent=2, sort_keys=True) + "\n")
+    from fingerflow.scenarios.plots import plot_study
+
+    plot_study(out / "outcomes.png", all_rows, study.title)
     return figures

@@ -38,6 +38,8 @@ from fingerflow.scenarios.tracker import Tracker
 
 from fingerflow._checks import FloatArray
 from fingerflow.controller import FingerFlow, StepResult
+from fingerflow.flow import Region, semi_tangent_flow
+from fingerflow.hull import HandHull
 
 CAGED = 0.5  # ε above which the object counts as in the hand cage
 HELD_DISTANCE = 0.08  # [m] object centre to x* at the end of the pour for a held grasp
@@ -91,10 +93,46 @@ def arm_reach(robot: PinocchioRobot, samples: int = 2000) -> tuple[FloatArray, f
     return origin, reach
 
 
+def start_region_test(scenario: Scenario) -> Callable[[FloatArray], bool]:
+    """Whether an object centre ``x`` [m] in ``{H}`` lies in the scenario's
+    ``setup.start_region`` (``any``, ``cone`` or ``thumb``, see ``SETUPS``).
+
+    ``cone`` is ``D_0`` (the flow's :attr:`Region.CONE`, Eq. (3), Fig. 29 (a)); ``thumb`` is
+    outside ``D_0`` with the meridian angle ``α`` within ``thumb_sector`` of the hull's
+    ``thumb`` knot. Both are judged on the robot's *own* hull in the hand cage with the
+    scenario's flow and ``r_o``, so cells that vary the hull (Table 4) share their starts.
+    """
+    region = scenario.setup.get("start_region", "any")
+    if region == "any":
+        return lambda x: True
+    params = scenario.controller.finger_flow
+    own = scenario.robot.finger_flow_with({}).hull
+    hull = HandHull(own, params.hand_cage, params.object_radius)
+    thumbs = [k.alpha for k in own.knots if k.name == "thumb"]
+    if region == "thumb" and not thumbs:
+        raise ValueError(
+            f"setup.start_region: 'thumb' needs a hull knot named 'thumb', got {[k.name for k in own.knots]}"
+        )
+    sector = math.radians(scenario.setup.get("thumb_sector", 45.0))
+
+    def inside(x: FloatArray) -> bool:
+        in_cone = bool(semi_tangent_flow(hull, x[None, :], params.flow).region[0] == Region.CONE)
+        if region == "cone":
+            return in_cone
+        alpha = math.atan2(float(x[1]), float(x[0]))
+        return not in_cone and abs(_angle(alpha - thumbs[0])) <= sector
+
+    return inside
+
+
 def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int = 400) -> Setup:
     """Draw the trial's start; resample until the object is within the arm's reach, in view,
-    clear of the hand and on the requested side. Raises ``ValueError`` if none is found."""
+    clear of the hand, on the requested side and in the requested start region (draws
+    outside the region are cheap and do not count as tries). Raises ``ValueError`` if none
+    is found."""
     rng = _rng(scenario, trial)
+    in_region = start_region_test(scenario)
+    misses = 0
     shoulder, reach = arm_reach(robot)
     spec, setup, b = robot.spec, scenario.setup, scenario.bottle
     lim = robot.limits()
@@ -102,7 +140,9 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
     lo, hi = lim.lower[:n], lim.upper[:n]
     home = spec.home()[:n]
     attractor = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
-    for _ in range(tries):
+    attempt = 0
+    while attempt < tries and misses < 100 * tries:
+        attempt += 1
         q = np.clip(home + rng.uniform(-0.5, 0.5, n) * 0.6 * (hi - lo) / 2, lo, hi)
         hand = _hand_pose(robot, q)
         side = setup.get("side", "both")
@@ -114,6 +154,10 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
             direction[2] = -direction[2]
         low, high = setup["start_distance"]
         x_hand = attractor + direction * rng.uniform(low, high)
+        if not in_region(x_hand):
+            attempt -= 1
+            misses += 1
+            continue
         centre = _object_in_world(hand, x_hand)
         table, velocity = None, np.zeros(3)
         pushes: list[tuple[float, FloatArray]] = []
@@ -182,7 +226,7 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
         return Setup(q, scene, side, velocity, pushes, path)
     raise ValueError(
         f"scenario {scenario.name!r}, trial {trial}: found no start within the arm's reach ({reach:.2f} m), "
-        "in view and clear of the hand (check setup.start_distance)"
+        "in view, clear of the hand and in the start region (check setup.start_distance and setup.start_region)"
     )
 
 

@@ -27,6 +27,19 @@ def test_the_centre_of_mass_is_settable(neodavid: RobotSpec) -> None:
     assert np.all(bottle.inertia() > 0)
 
 
+def test_the_bottle_sets_its_friction_against_the_hand_and_the_table(neodavid: RobotSpec) -> None:
+    def frictions(bottle: Bottle) -> tuple[set[float], float]:
+        model = Plant(neodavid, Scene(bottle=bottle)).model
+        pads = {float(model.geom_friction[g, 0]) for g in range(model.ngeom) if model.geom_priority[g] == 1}
+        return pads, float(model.geom_friction[model.geom("bottle").id, 0])
+
+    assert frictions(Bottle(position=(2.0, 0.0, 1.0), friction=0.4)) == ({neodavid.plant.pads.friction[0]}, 0.4)
+    # the pads win every hand contact (priority), so the bottle's grip on the hand is theirs
+    assert frictions(Bottle(position=(2.0, 0.0, 1.0), friction=0.4, hand_friction=2.4)) == ({2.4}, 0.4)
+    with pytest.raises(ValueError, match=r"bottle.hand_friction must be a finite number > 0, got 0.0"):
+        Bottle(hand_friction=0.0)
+
+
 def test_a_roly_poly_rocks_in_place_where_a_flat_one_slides(neodavid: RobotSpec) -> None:
     """The same push (0.6 m/s at the centre) on a cylinder with its centre of mass 1.5 cm above
     its bottom: on a hemispherical base it rocks in place and rights itself (the paper's

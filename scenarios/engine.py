@@ -1,0 +1,119 @@
+"""Where a run's trials execute: this process, a local process pool, or a Dask cluster.
+
+Every engine runs the same task, :func:`trial_task`: one trial from the scenario and its
+number, returning the results row and the trajectory file's bytes. The caller (on this
+machine) writes both, so a cluster needs no shared file system and a row is the same
+whichever engine, worker and order produced it (trial ``k`` draws everything from the seed
+``[seed, k]``).
+
+* ``LocalPool`` (the default): ``workers`` spawned processes on this machine.
+* ``DaskCluster``: an existing Dask ``distributed`` scheduler at ``address`` (for example
+  ``tcp://10.0.0.5:8786``; start one with ``dask scheduler`` and ``dask worker ADDRESS
+  --nthreads 1`` on each machine, with this package installed). Dask over Ray: it is pure
+  Python from PyPI (no daemons of its own to install), its ``LocalCluster`` runs on loopback
+  inside a test, and its futures (``submit``/``as_completed``) are exactly this module's
+  shape: independent tasks whose results arrive as they finish.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import tempfile
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any, Protocol
+
+from fingerflow.scenarios.spec import Scenario
+from fingerflow.scenarios.trial import run_trial
+
+TrialResult = tuple[dict[str, Any], bytes]  # the row and the trajectory (.npz) bytes
+
+
+def trial_task(scenario: Scenario, trial: int, observer: Callable[[dict[str, Any]], None] | None = None) -> TrialResult:
+    """Run one trial; return its row and its trajectory file's content."""
+    with tempfile.TemporaryDirectory(prefix="fingerflow-trial-") as folder:
+        row = run_trial(scenario, trial, Path(folder), observer)
+        return row, (Path(folder) / trajectory_name(trial)).read_bytes()
+
+
+def trajectory_name(trial: int) -> str:
+    return f"trial_{trial:05d}.npz"
+
+
+class Engine(Protocol):
+    """Runs trials of a scenario and yields their results as they finish."""
+
+    def run(self, scenario: Scenario, trials: list[int]) -> Iterator[TrialResult]: ...
+
+
+_SCENARIO: Scenario | None = None  # a pool worker's copy
+
+
+def _init(scenario: Scenario) -> None:
+    global _SCENARIO
+    _SCENARIO = scenario
+
+
+def _pool_task(trial: int) -> TrialResult:
+    assert _SCENARIO is not None
+    return trial_task(_SCENARIO, trial)
+
+
+class LocalPool:
+    """``workers`` processes on this machine (``spawn``: no fork of MuJoCo or Pinocchio state);
+    one worker runs the trials in this process."""
+
+    def __init__(self, workers: int = 1) -> None:
+        if workers < 1:
+            raise ValueError(f"workers must be >= 1, got {workers}")
+        self.workers = workers
+
+    def run(self, scenario: Scenario, trials: list[int]) -> Iterator[TrialResult]:
+        if self.workers == 1 or len(trials) <= 1:
+            for k in trials:
+                yield trial_task(scenario, k)
+            return
+        context = multiprocessing.get_context("spawn")
+        pool = context.Pool(min(self.workers, len(trials)), initializer=_init, initargs=(scenario,))
+        try:
+            yield from pool.imap_unordered(_pool_task, trials)
+        finally:
+            pool.terminate()
+            pool.join()
+
+
+class DaskCluster:
+    """The trials as tasks on a running Dask ``distributed`` scheduler at ``address``."""
+
+    def __init__(self, address: str) -> None:
+        if not address:
+            raise ValueError("cluster: needs a scheduler address such as tcp://127.0.0.1:8786, got ''")
+        self.address = address
+
+    def run(self, scenario: Scenario, trials: list[int]) -> Iterator[TrialResult]:
+        try:
+            from distributed import Client, as_completed
+        except ImportError as error:  # pragma: no cover - the extra is part of the dev install
+            raise RuntimeError("--cluster needs Dask: pip install 'fingerflow[cluster]'") from error
+        try:
+            client = Client(self.address, timeout=10)
+        except OSError as error:
+            raise ValueError(f"cluster: no Dask scheduler answers at {self.address!r} ({error})") from error
+        try:
+            shared = client.scatter(scenario, broadcast=True, hash=False)
+            futures = [
+                client.submit(trial_task, shared, k, key=f"{scenario.name}-{scenario.output}-{k}", pure=False)
+                for k in trials
+            ]
+            try:
+                for future in as_completed(futures):
+                    yield future.result()
+            finally:
+                client.cancel(futures)
+        finally:
+            client.close()
+
+
+def engine_for(workers: int = 1, cluster: str | None = None) -> Engine:
+    """A Dask cluster if an address is given, else the local pool."""
+    return DaskCluster(cluster) if cluster is not None else LocalPool(workers)
