@@ -15,7 +15,7 @@ Joint order, used everywhere in the stack:
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -79,6 +79,7 @@ class RobotSpec:
         plant: MuJoCo plant settings.
         package_dirs: folders that ``package://`` mesh paths resolve against.
         folder: the robot's folder (its ``robot.yaml``); finger_flow_file: its Finger Flow file.
+        unlocked: the arm joints locked in ``robot.yaml`` and made active (:meth:`with_unlocked`).
     """
 
     name: str
@@ -97,6 +98,26 @@ class RobotSpec:
     package_dirs: tuple[Path, ...] = ()
     folder: Path = ROBOTS_DIR
     finger_flow_file: Path = ROBOTS_DIR
+    unlocked: tuple[str, ...] = ()
+
+    def with_unlocked(self, names: tuple[str, ...] | list[str]) -> RobotSpec:
+        """This robot with some locked arm joints made active (appended to ``arm_active`` in
+        the order of ``arm_locked``, starting at their locked values): neoDavid's wrist is
+        fixed on the real robot (footnote 6) but free in the paper's simulation study (a 7-DoF
+        arm, Sec. 6.4). The full configuration's joint order does not change."""
+        for name in names:
+            if name not in self.arm_locked:
+                raise ConfigError(
+                    f"robot.unlock: {name!r} is not a locked arm joint of {self.name} {list(self.arm_locked)}"
+                )
+        moved = [n for n in self.arm_locked if n in names]
+        return replace(
+            self,
+            arm_active=self.arm_active + tuple(moved),
+            arm_locked={n: v for n, v in self.arm_locked.items() if n not in names},
+            home_arm=np.concatenate([self.home_arm, [self.arm_locked[n] for n in moved]]),
+            unlocked=self.unlocked + tuple(moved),
+        )
 
     def finger_flow_with(self, overrides: dict[str, Any]) -> FingerFlowParams:
         """This robot's Finger Flow file with some fields replaced (a scenario's, a replay's)."""

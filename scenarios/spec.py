@@ -1,7 +1,7 @@
 """Scenario files: what a run simulates, validated on load; every error names the field.
 
     kind: roly_poly             # tabletop | swinging_bottle | handover | roly_poly
-    robot: neodavid
+    robot: neodavid             # or {name: neodavid, unlock: [wrist_1, wrist_2]}: a 7-DoF arm
     trials: 50
     seed: 0
     duration: 8.0               # [s] of simulated time per trial
@@ -28,6 +28,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from fingerflow.controllers.params import HERE as CONTROLLERS_DIR
 from fingerflow.controllers.params import IKParams, SequenceParams
 from fingerflow.robots.scene import Bottle
@@ -165,7 +166,7 @@ def load_scenario(path: str | Path) -> Scenario:
 def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenario:
     f = Fields(data, "")
     kind = f.text("kind", KINDS)
-    robot = load_spec(f.text("robot", ("neodavid", "allegro_xarm7"), "neodavid"))
+    robot, unlocked = _robot(f.raw("robot", "neodavid"))
 
     o = Fields(f.raw("object", {}), "object")
     defaults = {"radius": 0.025, "height": 0.3, "mass": 0.5, "friction": 0.8, "com_offset": 0.0, "round_base": 0}
@@ -219,8 +220,14 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
 
     tracker = TrackerParams.from_dict(f.raw("tracker", {}))
     n_arm = len(robot.arm_active)
-    # Table D.10's postures are neoDavid's 5 arm joints; another arm states its own
-    base_sequence = load_mapping(CONTROLLERS_DIR / "sequence.yaml") if n_arm == 5 else {}
+    # Table D.10's postures are neoDavid's 5 arm joints (another arm states its own); joints
+    # unlocked for the simulation study hold their locked values there, at the same gain
+    base_sequence = load_mapping(CONTROLLERS_DIR / "sequence.yaml") if n_arm - len(unlocked) == 5 else {}
+    if base_sequence and unlocked:
+        held = [float(np.rad2deg(v)) for v in unlocked.values()]
+        for key in ("pour_posture_deg", "place_posture_deg"):
+            base_sequence[key] = [*base_sequence[key], *held]
+        base_sequence["posture_gain"] = [*base_sequence["posture_gain"], *[1.0] * len(held)]
     sequence = SequenceParams.from_dict({**base_sequence, **_mapping(f, "sequence")}, n_arm)
     output = Path(str(f.raw("output", f"results/{name}")))
     scenario = Scenario(
@@ -240,6 +247,22 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
     )
     f.done()
     return scenario
+
+
+ROBOTS = ("neodavid", "allegro_xarm7")
+
+
+def _robot(raw: Any) -> tuple[RobotSpec, dict[str, float]]:
+    """``robot: NAME`` or ``robot: {name: NAME, unlock: [JOINT, ...]}`` (locked arm joints made
+    active, see :meth:`RobotSpec.with_unlocked`); the robot and the unlocked joints' locked values."""
+    f = Fields(raw if isinstance(raw, dict) else {"name": raw}, "robot")
+    robot = load_spec(f.text("name", ROBOTS))
+    unlock = f.raw("unlock", [])
+    f.done()
+    if not isinstance(unlock, list) or not all(isinstance(n, str) for n in unlock):
+        raise ConfigError(f"robot.unlock: must be a list of joint names, got {unlock!r}")
+    held = {n: robot.arm_locked[n] for n in robot.arm_locked if n in unlock}
+    return (robot.with_unlocked(unlock) if unlock else robot), held
 
 
 def _mapping(f: Fields, key: str) -> dict[str, Any]:

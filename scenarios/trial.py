@@ -143,7 +143,13 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
     attempt = 0
     while attempt < tries and misses < 100 * tries:
         attempt += 1
-        q = np.clip(home + rng.uniform(-0.5, 0.5, n) * 0.6 * (hi - lo) / 2, lo, hi)
+        # the robot's own active joints are drawn; unlocked ones start at their locked values,
+        # so a 7-joint arm starts from the same hand poses as the 5-joint one
+        q = home.copy()
+        drawn = n - len(spec.unlocked)
+        q[:drawn] = np.clip(
+            home[:drawn] + rng.uniform(-0.5, 0.5, drawn) * 0.6 * (hi - lo)[:drawn] / 2, lo[:drawn], hi[:drawn]
+        )
         hand = _hand_pose(robot, q)
         side = setup.get("side", "both")
         if side == "both":

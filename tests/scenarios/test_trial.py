@@ -99,3 +99,42 @@ def test_finger_flow_grasps_from_dorsal_starts_where_pbvs_does_not(tmp_path: Pat
     outcomes = {k: [r["outcome"] for r in v] for k, v in rows.items()}
     assert near["ff"] > near["pbvs"], (near, outcomes)
     assert wins["ff"] > wins["pbvs"], (wins, outcomes)
+
+
+def test_an_unlocked_wrist_gives_a_seven_joint_arm_that_runs(tmp_path: Path) -> None:
+    """The paper's simulation study frees neoDavid's wrist (a 7-DoF arm, Sec. 6.4): the two
+    joints become active, start at their locked values, and hold them in the pour postures."""
+    robot = {"name": "neodavid", "unlock": ["wrist_2", "wrist_1"]}
+    scenario = scenario_from_dict({"kind": "roly_poly", "duration": 0.3, "robot": robot}, tmp_path)
+    spec = scenario.robot
+    assert spec.arm_active[-2:] == ("wrist_1", "wrist_2") and spec.arm_locked == {}
+    assert spec.full_joints == scenario_from_dict({"kind": "roly_poly"}, tmp_path).robot.full_joints
+    assert len(spec.home_arm) == 7 and np.allclose(spec.home_arm[5:], 0.0)
+    assert np.allclose(np.rad2deg(scenario.sequence.pour_posture), [25, 40, -10, 70, -60, 0, 0])
+    row = run_trial(scenario, 0, tmp_path)
+    assert row["outcome"] in OUTCOMES and np.load(tmp_path / "trial_00000.npz")["q"].shape[1] == 27
+    locked = scenario_from_dict({"kind": "roly_poly", "duration": 0.3}, tmp_path)
+    assert row["start_x"] == run_trial(locked, 0)["start_x"]  # the same start for both arms
+    with pytest.raises(ConfigError, match=r"robot.unlock: 'elbow' is not a locked arm joint of neodavid"):
+        scenario_from_dict({"kind": "roly_poly", "robot": {"name": "neodavid", "unlock": ["elbow"]}}, tmp_path)
+    with pytest.raises(ConfigError, match=r"robot.name: must be one of"):
+        scenario_from_dict({"kind": "roly_poly", "robot": "nao"}, tmp_path)
+
+
+@pytest.mark.parametrize("region", ["cone", "thumb"])
+def test_starts_are_drawn_in_the_requested_region(region: str, tmp_path: Path) -> None:
+    from fingerflow.robots.pinocchio_model import PinocchioRobot
+    from fingerflow.scenarios.trial import draw_setup, hand_start_x, start_region_test
+
+    from fingerflow.flow import Region, semi_tangent_flow
+    from fingerflow.hull import HandHull
+
+    scenario = scenario_from_dict({"kind": "roly_poly", "setup": {"start_region": region}}, tmp_path)
+    robot = PinocchioRobot(scenario.robot)
+    params = scenario.controller.finger_flow
+    hull = HandHull(params.hull, params.hand_cage, params.object_radius)
+    xs = np.array([hand_start_x(draw_setup(scenario, k, robot), robot, scenario) for k in range(8)])
+    in_cone = semi_tangent_flow(hull, xs, params.flow).region == Region.CONE
+    assert in_cone.all() if region == "cone" else not in_cone.any()
+    assert all(start_region_test(scenario)(x) for x in xs)
+    assert not start_region_test(scenario)(np.array([0.0, 0.3, 0.0]))  # beside the little finger
