@@ -28,7 +28,7 @@ from fingerflow._yaml import ConfigError
 from fingerflow.fingers import finger_targets
 from fingerflow.flow import Region, semi_tangent_flow
 from fingerflow.hull import HandHull
-from fingerflow.orientation import co_stiffness, nearest_rotation
+from fingerflow.orientation import co_stiffness, nearest_desired_rotation, nearest_rotation
 from fingerflow.params import FingerFlowParams
 from fingerflow.point import PointHull, point_flow
 
@@ -164,7 +164,11 @@ class FingerFlow:
         """
         p = self.params
         x1, x2, x3 = (float(v) for v in object_position)
-        (_, e01, e02), (e10, _, e12), (e20, e21, _) = (object_rotation @ self._rd_g).tolist()
+        if p.object_symmetry == "axis":  # the nearest of the cylinder's desired orientations
+            rd_g = nearest_desired_rotation(object_rotation, p.desired_rotation).T @ self._g
+        else:
+            rd_g = self._rd_g
+        (_, e01, e02), (e10, _, e12), (e20, e21, _) = (object_rotation @ rd_g).tolist()
         w1, w2, w3 = 0.5 * (e21 - e12), 0.5 * (e02 - e20), 0.5 * (e10 - e01)  # Eq. (20)
         v1, v2, v3 = -float(object_flow[0]), -float(object_flow[1]), -float(object_flow[2])
         if p.compensate_rotation:  # v - ω × x

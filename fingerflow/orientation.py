@@ -35,3 +35,23 @@ def orientation_regulator(object_rotation: FloatArray, desired_rotation: FloatAr
     """
     error = object_rotation @ desired_rotation.T @ g
     return 0.5 * np.array([error[2, 1] - error[1, 2], error[0, 2] - error[2, 0], error[1, 0] - error[0, 1]])
+
+
+SYMMETRIES = ("none", "axis")
+
+
+def nearest_desired_rotation(object_rotation: FloatArray, desired_rotation: FloatArray) -> FloatArray:
+    """``ᴴR_d R_z(φ*)``: of the desired orientations of an object symmetric about its own
+    ``z`` axis (a cylinder, Assumption 1), the one nearest to ``ᴴR_O``.
+
+    With ``M = ᴴR_dᵀ ᴴR_O`` the error angle of ``ᴴR_O (ᴴR_d R_z(φ))ᵀ`` is smallest where
+    ``tr(M R_z(-φ)) = (M₀₀ + M₁₁) cos φ + (M₁₀ - M₀₁) sin φ + M₂₂`` is largest, at
+    ``φ* = atan2(M₁₀ - M₀₁, M₀₀ + M₁₁)``. The regulator of Eq. (20) toward it then only tilts
+    the object's axis onto the desired one and never turns the hand about that axis (ours).
+    """
+    m = desired_rotation.T @ object_rotation
+    phi = float(np.arctan2(m[1, 0] - m[0, 1], m[0, 0] + m[1, 1]))
+    c, s = np.cos(phi), np.sin(phi)
+    spin = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    result: FloatArray = desired_rotation @ spin
+    return result

@@ -12,6 +12,7 @@ from fingerflow._checks import FloatArray
 from fingerflow._yaml import ConfigError, Fields, load_mapping
 from fingerflow.flow import INSIDE_LAWS, S1_CONTINUITY, FlowParams
 from fingerflow.hull_params import DATA, HullParams
+from fingerflow.orientation import SYMMETRIES
 from fingerflow.transition import ETA_FORMS
 
 FINGERS = ("thumb", "index", "middle", "ring", "little")
@@ -38,6 +39,10 @@ class FingerFlowParams:
         stiffness: ``K = diag(k_1, k_2, k_3)`` [1/s] of the orientation regulator (Eq. (20)).
             Not in the paper; the default ``20`` makes orientation (rate ``k/2 = 10``) twice
             as fast as translation (``a_1 = 5``), as Sec. 4.3.2 asks.
+        object_symmetry: ``"none"`` (the paper: Eq. (20) turns the object to ``ᴴR_d``
+            exactly) or ``"axis"`` (ours: the object is symmetric about its own ``z`` axis, a
+            cylinder, so ``ᴴR_d`` is taken up to a spin about that axis, the one nearest the
+            object's; the hand then never chases the object's spin).
         finger_gain: ``Q_f`` diagonal [1/m²] (Eq. (33)).
         hand_cage, power_grasp: ``q_{f,o}``, ``q_{f,d}`` [rad] (Eq. (32)).
         compensate_rotation: send ``v = -f_t(x) - ω × x`` instead of ``-f_t(x)``, so the
@@ -51,6 +56,7 @@ class FingerFlowParams:
     object_radius: float = 0.025
     desired_rotation: FloatArray = field(default_factory=lambda: axis_angle(np.array([1.0, 0, 0]), np.pi / 2))
     stiffness: FloatArray = field(default_factory=lambda: np.full(3, 20.0))
+    object_symmetry: str = "none"
     finger_gain: FloatArray = field(default_factory=lambda: np.array([80.0, 1.0, 260.0]))
     hand_cage: FloatArray = field(default_factory=lambda: np.zeros(20))
     power_grasp: FloatArray = field(default_factory=lambda: np.zeros(20))
@@ -120,6 +126,7 @@ class FingerFlowParams:
             object_radius=f.number("object_radius", minimum=0.0),
             desired_rotation=desired,
             stiffness=stiffness,
+            object_symmetry=f.text("object_symmetry", SYMMETRIES, "none"),
             finger_gain=finger_gain,
             hand_cage=_finger_vector(f, "hand_cage", hull.n_finger_joints),
             power_grasp=_finger_vector(f, "power_grasp", hull.n_finger_joints),

@@ -3,7 +3,7 @@ from __future__ import annotations
 import numpy as np
 
 from fingerflow.kinematic import exp_so3, random_rotation
-from fingerflow.orientation import co_stiffness, nearest_rotation, orientation_regulator
+from fingerflow.orientation import co_stiffness, nearest_desired_rotation, nearest_rotation, orientation_regulator
 from fingerflow.params import axis_angle
 
 
@@ -47,3 +47,46 @@ def test_nearest_rotation_of_degenerate_input(rng: np.random.Generator) -> None:
         assert np.allclose(r.T @ r, np.eye(3)) and np.isclose(np.linalg.det(r), 1.0)
     q = random_rotation(rng)
     assert np.allclose(nearest_rotation(q), q)
+
+
+def _angle(r: np.ndarray) -> float:
+    return float(np.arccos(np.clip(0.5 * (np.trace(r) - 1.0), -1.0, 1.0)))
+
+
+def test_a_cylinders_nearest_desired_rotation_is_the_closest_spin(rng: np.random.Generator) -> None:
+    """``ᴴR_d R_z(φ*)`` beats every other spin (a 3600-step scan), keeps the desired axis, and
+    is ``ᴴR_d`` itself when the object differs from it by a spin only."""
+    spins = np.linspace(-np.pi, np.pi, 3600)
+    for _ in range(50):
+        desired, current = random_rotation(rng), random_rotation(rng)
+        nearest = nearest_desired_rotation(current, desired)
+        assert np.allclose(nearest[:, 2], desired[:, 2]) and np.allclose(nearest.T @ nearest, np.eye(3))
+        best = min(_angle(current @ (desired @ axis_angle(np.array([0, 0, 1.0]), a)).T) for a in spins)
+        assert _angle(current @ nearest.T) <= best + 1e-9
+        spun = desired @ axis_angle(np.array([0, 0, 1.0]), rng.uniform(-3, 3))
+        assert np.allclose(nearest_desired_rotation(spun, desired), spun)
+
+
+def test_the_axis_regulator_never_turns_about_the_object_axis(rng: np.random.Generator) -> None:
+    """With ``object_symmetry: axis`` the hand's ω is the full regulator's toward the nearest
+    spin: no part about the object's axis, the same for every spin of the object, and the
+    axis error shrinks to zero under the hand kinematics."""
+    from fingerflow.controller import FingerFlow
+    from fingerflow.params import FingerFlowParams
+
+    ff = FingerFlow(FingerFlowParams.default().with_changes(object_symmetry="axis"))
+    zero = (0.0, 0.0, 0.0)
+    x = np.array([0.0, 0.0, 0.1])
+    for _ in range(20):
+        current = random_rotation(rng)
+        w = ff.references(x, current, zero)[0][3:]
+        assert abs(w @ current[:, 2]) < 1e-9
+        spun = current @ axis_angle(np.array([0, 0, 1.0]), rng.uniform(-3, 3))
+        assert np.allclose(ff.references(x, spun, zero)[0][3:], w)
+        hand, world = np.eye(3), current
+        for _ in range(2000):
+            w = ff.references(x, hand.T @ world, zero)[0][3:]
+            hand = hand @ exp_so3(w * 1e-3)
+        axis = (hand.T @ world)[:, 2]
+        desired_axis = ff.params.desired_rotation[:, 2]
+        assert axis @ desired_axis > 1 - 1e-6 or (current[:, 2] @ desired_axis) < -1 + 1e-2
