@@ -20,6 +20,8 @@ from __future__ import annotations
 import multiprocessing
 import tempfile
 from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -61,25 +63,57 @@ def _pool_task(trial: int) -> TrialResult:
 
 class LocalPool:
     """``workers`` processes on this machine (``spawn``: no fork of MuJoCo or Pinocchio state);
-    one worker runs the trials in this process."""
+    one worker runs the trials in this process.
 
-    def __init__(self, workers: int = 1) -> None:
+    A worker that dies (killed, out of memory, a crash in native code) breaks the pool: the
+    trials not yet finished then go to a fresh pool, up to ``retries`` times, so a run
+    neither hangs nor loses a trial (``multiprocessing.Pool`` waits forever for the result
+    of a dead worker); past that it raises, naming them."""
+
+    def __init__(self, workers: int = 1, retries: int = 2) -> None:
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
         self.workers = workers
+        self.retries = retries
 
     def run(self, scenario: Scenario, trials: list[int]) -> Iterator[TrialResult]:
         if self.workers == 1 or len(trials) <= 1:
             for k in trials:
                 yield trial_task(scenario, k)
             return
+        pending, breaks = list(trials), 0
         context = multiprocessing.get_context("spawn")
-        pool = context.Pool(min(self.workers, len(trials)), initializer=_init, initargs=(scenario,))
-        try:
-            yield from pool.imap_unordered(_pool_task, trials)
-        finally:
-            pool.terminate()
-            pool.join()
+        while pending:
+            if breaks > self.retries:
+                raise RuntimeError(
+                    f"{scenario.name!r}: worker processes died {breaks} times; trials not run: {sorted(pending)} "
+                    "(the finished ones are saved)"
+                )
+            pool = ProcessPoolExecutor(
+                min(self.workers, len(pending)), mp_context=context, initializer=_init, initargs=(scenario,)
+            )
+            try:
+                futures = {pool.submit(_pool_task, k): k for k in pending}
+                pending = []
+                for future in as_completed(futures):
+                    try:
+                        result = future.result()
+                    except BrokenProcessPool:
+                        pending.append(futures[future])
+                        continue
+                    yield result
+                breaks += bool(pending)
+            finally:
+                pool.shutdown(wait=False, cancel_futures=True)
+                _stop(pool)
+
+
+def _stop(pool: ProcessPoolExecutor) -> None:
+    """Terminate the pool's processes (a generator closed early must not leave them running)."""
+    processes = getattr(pool, "_processes", None) or {}
+    for process in list(processes.values()):
+        if process.is_alive():
+            process.terminate()
 
 
 class DaskCluster:

@@ -186,6 +186,37 @@ def cell_figures(rows: list[dict[str, Any]]) -> dict[str, Any]:
     return out
 
 
+def _count(cell: dict[str, Any]) -> str:
+    return f"{cell['successes']}/{cell['trials']}"
+
+
+def markdown_table(figures: dict[str, Any], cells: list[str]) -> str:
+    """A study's cells beside the paper's: successes by side, rate and 95 % interval,
+    failure classes (the table ``docs/results.md`` quotes)."""
+    lines = [
+        "| cell | dorsal | palmar | total | rate (95 % CI) | paper | failures |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name in cells:
+        c = figures[name]
+        low, high = c["ci95"]
+        paper = c["paper"]
+        said = [f"{_count(paper[k])} {k}" for k in (*SIDES, "total") if k in paper]
+        if "rate" in paper:
+            said.append(f"{paper['rate']:.0%}")
+        if "difference" in paper:
+            said.append(f"{paper['difference']:+.0%} vs original")
+        ours = f"{c['success_rate']:.1%} ({low:.0%}-{high:.0%})"
+        if "difference" in c:
+            ours += f", {c['difference']:+.1%}"
+        failures = ", ".join(f"{k} {v}" for k, v in sorted(c["failures"].items(), key=lambda kv: -kv[1]))
+        lines.append(
+            f"| {name} | {_count(c['dorsal'])} | {_count(c['palmar'])} | {_count(c)} | {ours} | "
+            f"{'; '.join(said)} | {failures} |"
+        )
+    return "\n".join(lines)
+
+
 def run_study(
     name: str,
     out: Path,
@@ -219,6 +250,7 @@ def run_study(
             figures[cell.name]["difference"] = figures[cell.name]["success_rate"] - figures[baseline]["success_rate"]
     out.mkdir(parents=True, exist_ok=True)
     (out / "study.json").write_text(json.dumps(figures, indent=2, sort_keys=True) + "\n")
+    (out / "study.md").write_text(markdown_table(figures, [c.name for c in study.cells]) + "\n")
     from fingerflow.scenarios.plots import plot_study
 
     plot_study(out / "outcomes.png", all_rows, study.title)

@@ -50,6 +50,35 @@ def test_parallel_workers_give_the_same_rows_as_one(tmp_path: Path) -> None:
     assert [r["trial"] for r in _rows(tmp_path / "one")] == [0, 1, 2, 3]
 
 
+def test_a_worker_killed_mid_run_loses_no_trial(tmp_path: Path) -> None:
+    """A pool worker SIGKILLed while the run goes on (out of memory, a native crash): its
+    trials go to a fresh pool and the rows are those of one worker."""
+    import multiprocessing
+    import threading
+
+    scenario = load_scenario(_scenario_file(tmp_path))
+    serial = scenario.with_trials(trials=6, output=tmp_path / "serial")
+    pooled = scenario.with_trials(trials=6, output=tmp_path / "pooled")
+    run_scenario(serial, workers=1, progress=False)
+    killed: list[int] = []
+
+    def kill_one() -> None:
+        results = tmp_path / "pooled" / "results.jsonl"
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and not (results.exists() and results.read_text().count("\n") >= 1):
+            time.sleep(0.02)
+        workers = multiprocessing.active_children()
+        if workers:
+            os.kill(workers[0].pid, signal.SIGKILL)  # type: ignore[arg-type]
+            killed.append(1)
+
+    killer = threading.Thread(target=kill_one)
+    killer.start()
+    run_scenario(pooled, workers=2, progress=False)
+    killer.join()
+    assert killed and _rows(tmp_path / "pooled") == _rows(tmp_path / "serial")
+
+
 def test_a_killed_run_resumes_with_every_trial_once(tmp_path: Path) -> None:
     path = _scenario_file(tmp_path, output=str(tmp_path / "killed"))
     command = [sys.executable, "-m", "fingerflow.cli", "run", str(path), "--trials", "6", "--no-progress"]

@@ -52,6 +52,8 @@ def test_a_reduced_table2_runs_every_method_on_the_same_starts(
     starts = [[r["start_x"] for r in _rows(out / m)] for m in ("pbvs", "open_loop_ff", "ff")]
     assert starts[0] == starts[1] == starts[2]
     assert (out / "outcomes.png").stat().st_size > 0 and json.loads((out / "study.json").read_text())["ff"]
+    table = (out / "study.md").read_text().splitlines()
+    assert len(table) == 5 and table[2].startswith("| pbvs |") and "0/134 dorsal" in table[2]
     again = _study("table2", out, 2, capsys, "--workers", "1")  # resumes: nothing to run
     assert {m: again[m]["successes"] for m in ("pbvs", "ff")} == {m: figures[m]["successes"] for m in ("pbvs", "ff")}
 
