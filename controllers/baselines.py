@@ -4,8 +4,10 @@
   (the same gain ``A`` as Finger Flow, no hull, so the object moves to ``x*`` in a straight
   line in ``{H}``), with Finger Flow's orientation regulator and finger closing law.
 * **Open-loop FF**: at ``t = 0`` Finger Flow is integrated from the initial object pose, as
-  if the object stood still in the world, on a free-flying hand; the hand twist and finger
-  targets of that plan are then replayed with no object feedback.
+  if the object stood still in the world, on a free-flying hand: a predetermined hand
+  trajectory (Sec. 6.4.1). The hand then follows it with no object feedback: the plan's
+  twist and finger targets, plus a servo on the hand's own pose toward the planned one
+  (ours: replayed twists alone drift wherever the arm saturates or stops).
 
 Both return :class:`fingerflow.controller.StepResult`, like :meth:`FingerFlow.step`.
 """
@@ -43,13 +45,17 @@ class PBVS:
 
 
 class OpenLoopFF:
-    """Finger Flow planned once from the initial object pose, then replayed blind.
+    """Finger Flow planned once from the initial object pose, then followed blind.
 
     Args:
         ff: the controller.
         object_position, object_rotation: the object's pose in ``{H}`` at ``t = 0``.
-        duration, dt: length and step [s] of the plan; after it the hand stands still.
+        duration, dt: length and step [s] of the plan; after it the hand holds the plan's
+            last pose.
         finger_time_constant: lag [s] of the planned fingers toward their targets.
+        tracking_gain: ``k`` [1/s] of the servo on the hand pose (ours): with the hand at
+            ``(R, p)`` relative to its start and the plan at ``(R_p, p_p)``, the twist is the
+            plan's plus ``k [Rᵀ (p_p - p); log(Rᵀ R_p)]``; 0 replays the twists alone.
     """
 
     def __init__(
@@ -60,8 +66,11 @@ class OpenLoopFF:
         duration: float = 6.0,
         dt: float = 1e-3,
         finger_time_constant: float = 0.05,
+        tracking_gain: float = 5.0,
     ) -> None:
-        self.ff, self.dt = ff, dt
+        if not (np.isfinite(tracking_gain) and tracking_gain >= 0.0):
+            raise ValueError(f"tracking_gain must be finite and >= 0, got {tracking_gain!r}")
+        self.ff, self.dt, self.tracking_gain = ff, dt, tracking_gain
         p = ff.params
         hand_r, hand_p = np.eye(3), np.zeros(3)
         obj_p = as_array("object_position", object_position, (3,)).copy()
@@ -69,9 +78,11 @@ class OpenLoopFF:
         q = p.hand_cage.copy()
         steps = round(duration / dt)
         self._plan: list[StepResult] = []
+        self._poses: list[tuple[FloatArray, FloatArray]] = []  # the planned hand pose at each step
         for _ in range(steps):
             out = ff.step(hand_r.T @ (obj_p - hand_p), hand_r.T @ obj_r, q)
             self._plan.append(out)
+            self._poses.append((hand_r, hand_p))
             v, w = out.hand_twist[:3], out.hand_twist[3:]
             hand_p = hand_p + hand_r @ v * dt
             hand_r = hand_r @ exp_so3(w * dt)
@@ -82,22 +93,51 @@ class OpenLoopFF:
     def duration(self) -> float:
         return len(self._plan) * self.dt
 
-    def step(self, t: float) -> StepResult:
-        """The planned references at time ``t`` [s] (zero-order hold); no object input."""
+    def step(self, t: float, hand: FloatArray | None = None) -> StepResult:
+        """The references at time ``t`` [s] (zero-order hold); no object input. ``hand`` is
+        the measured hand pose (4, 4) relative to the hand's pose at ``t = 0``; without it
+        the plan's twist is replayed as it is."""
         k = int(t / self.dt) if t >= 0 else 0
         if k < len(self._plan):
-            return self._plan[k]
-        last = self._plan[-1]
-        still = np.zeros(6)
-        still.flags.writeable = False
+            planned = self._plan[k]
+            goal_r, goal_p = self._poses[k]
+            twist = np.array(planned.hand_twist)
+        else:
+            planned = self._plan[-1]
+            goal_r, goal_p = self.final_hand_rotation, self.final_hand_position
+            twist = np.zeros(6)
+        if hand is not None and self.tracking_gain > 0.0:
+            pose = as_array("hand", hand, (4, 4))
+            r, p = pose[:3, :3], pose[:3, 3]
+            twist[:3] += self.tracking_gain * (r.T @ (goal_p - p))
+            twist[3:] += self.tracking_gain * log_so3(r.T @ goal_r)
+        twist.flags.writeable = False
         return StepResult(
-            still,
-            last.finger_targets,
-            last.object_velocity,
-            last.region,
-            last.gamma,
-            last.eta,
-            last.angle,
-            last.closing,
-            False,
+            twist,
+            planned.finger_targets,
+            planned.object_velocity,
+            planned.region,
+            planned.gamma,
+            planned.eta,
+            planned.angle,
+            planned.closing,
+            planned.saturated,
         )
+
+
+def log_so3(rotation: FloatArray) -> FloatArray:
+    """``θ u`` (3,) [rad] of a rotation matrix (the inverse of ``exp_so3``)."""
+    cos = float(np.clip(0.5 * (np.trace(rotation) - 1.0), -1.0, 1.0))
+    angle = float(np.arccos(cos))
+    axis = np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0], rotation[1, 0] - rotation[0, 1]])
+    if angle < 1e-9:
+        small: FloatArray = 0.5 * axis
+        return small
+    if np.pi - angle < 1e-6:  # half a turn: the axis from the symmetric part
+        u = np.sqrt(np.maximum((np.diag(rotation) + 1.0) / 2.0, 0.0))
+        i = int(np.argmax(u))
+        u = (rotation[:, i] + np.eye(3)[:, i]) / (2.0 * u[i])
+        half: FloatArray = angle * u / np.linalg.norm(u)
+        return half
+    result: FloatArray = angle / (2.0 * np.sin(angle)) * axis
+    return result

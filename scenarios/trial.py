@@ -289,6 +289,7 @@ def run_trial(
     camera = plant.frame_pose("camera")  # the head is fixed: {C} never moves
     to_camera = np.linalg.inv(camera)
     controller: Any = None
+    hand_at_plan, t_plan = np.eye(4), 0.0  # the hand's pose and the time an open-loop plan starts
     fingers = ff.params.hand_cage.copy()
     pushes, path = list(setup.pushes), list(setup.holder_path)
     start_height = float(plant.body_pose("bottle")[2, 3])
@@ -324,8 +325,9 @@ def run_trial(
             rotation = hand[:3, :3].T @ seen[:3, :3]
             if controller is None:
                 controller = _controller(scenario, ff, x, rotation)
+                hand_at_plan, t_plan = hand.copy(), t
             if isinstance(controller, OpenLoopFF):
-                out = controller.step(t)
+                out = controller.step(t - t_plan, np.asarray(np.linalg.solve(hand_at_plan, hand), dtype=np.float64))
             else:
                 out = controller.step(x, rotation, q[n_arm:])
             arm_velocity = ik.solve(q[:n_active], out.hand_twist, point=x).velocity
