@@ -132,7 +132,7 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
     is found."""
     rng = _rng(scenario, trial)
     in_region = start_region_test(scenario)
-    misses = 0
+    misses = 0  # draws outside the start region
     shoulder, reach = arm_reach(robot)
     spec, setup, b = robot.spec, scenario.setup, scenario.bottle
     lim = robot.limits()
@@ -142,7 +142,6 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
     attractor = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
     attempt = 0
     while attempt < tries and misses < 100 * tries:
-        attempt += 1
         # the robot's own active joints are drawn; unlocked ones start at their locked values,
         # so a 7-joint arm starts from the same hand poses as the 5-joint one
         q = home.copy()
@@ -161,9 +160,9 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
         low, high = setup["start_distance"]
         x_hand = attractor + direction * rng.uniform(low, high)
         if not in_region(x_hand):
-            attempt -= 1
             misses += 1
             continue
+        attempt += 1
         centre = _object_in_world(hand, x_hand)
         table, velocity = None, np.zeros(3)
         pushes: list[tuple[float, FloatArray]] = []
