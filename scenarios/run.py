@@ -13,7 +13,6 @@ import json
 import sys
 import time
 from collections.abc import Callable, Iterator
-from pathlib import Path
 from typing import Any
 
 from fingerflow.robots.pinocchio_model import PinocchioRobot
@@ -84,7 +83,3 @@ def run_scenario(
     if plots and all_rows:
         plot_run(scenario.output, all_rows, scenario.controller.finger_flow.flow.attractor_height)
     return summary
-
-
-def output_for(scenario: Scenario, out: str | None) -> Path:
-    return Path(out) if out else scenario.output
