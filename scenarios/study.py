@@ -227,8 +227,9 @@ def run_study(
     engine: Engine | None = None,
 ) -> dict[str, Any]:
     """Run (or resume) every cell of a study into ``out/<cell>``; return each cell's
-    figures beside the paper's, and write them to ``out/study.json`` with a Fig. 28-style
-    scatter of every cell (``out/outcomes.png``)."""
+    figures beside the paper's, and write them to ``out/study.json`` and ``out/study.md``
+    with a Fig. 28-style scatter of every cell (``out/outcomes.png``). A cell's ``wall_s``
+    is this call's time on it (a resumed cell counts only the trials run now)."""
     if name not in STUDIES:
         raise ValueError(f"study must be one of {list(STUDIES)}, got {name!r}")
     study = load_study(STUDIES[name], trials, seed)
