@@ -108,7 +108,7 @@ class RobotSpec:
         for name in names:
             if name not in self.arm_locked:
                 raise ConfigError(
-                    f"robot.unlock: {name!r} is not a locked arm joint of {self.name} {list(self.arm_locked)}"
+                    f"robot.unlock: {name!r} is not a locked arm joint of {self.name}: {list(self.arm_locked)}"
                 )
         moved = [n for n in self.arm_locked if n in names]
         return replace(

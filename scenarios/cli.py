@@ -10,7 +10,8 @@ from typing import Any
 
 from fingerflow.cli import add_command
 
-STUDY_NAMES = ("table2", "table3", "table4")  # scenarios/studies/NAME.yaml
+# the studies are the files in scenarios/studies/ (read here without importing the simulation)
+STUDY_NAMES = tuple(sorted(p.stem for p in (Path(__file__).resolve().parent / "studies").glob("*.yaml")))
 
 
 def cmd_run(args: argparse.Namespace) -> dict[str, Any]:

@@ -39,7 +39,7 @@ from fingerflow.scenarios.spec import SHIPPED, Scenario, scenario_from_dict
 from fingerflow._yaml import ConfigError, Fields, load_mapping
 
 HERE = Path(__file__).resolve().parent / "studies"
-STUDIES = {name: HERE / f"{name}.yaml" for name in ("table2", "table3", "table4")}
+STUDIES = {path.stem: path for path in sorted(HERE.glob("*.yaml"))}  # every file in studies/ is one
 SIDES = ("dorsal", "palmar")
 
 
