@@ -154,15 +154,14 @@ def add_scene(spec: mujoco.MjSpec, scene: Scene) -> None:
         body.ipos = [0, 0, b.com_offset]
         body.inertia = list(b.inertia())
         bottom = b.radius if b.round_base else 0.0  # the cylinder starts above the hemisphere
+        # the body's inertia is set above: its geoms carry no mass of their own
+        surface = {"friction": [b.friction, 0.005, 0.0001], "rgba": [0.8, 0.1, 0.1, 1], "mass": 0, "density": 0}
         body.add_geom(
             name="bottle",
             type=mujoco.mjtGeom.mjGEOM_CYLINDER,
             size=[b.radius, (b.height - bottom) / 2, 0],
             pos=[0, 0, bottom / 2],
-            friction=[b.friction, 0.005, 0.0001],
-            rgba=[0.8, 0.1, 0.1, 1],
-            mass=0,
-            density=0,
+            **surface,
         )
         if b.round_base:
             body.add_geom(
@@ -170,10 +169,7 @@ def add_scene(spec: mujoco.MjSpec, scene: Scene) -> None:
                 type=mujoco.mjtGeom.mjGEOM_SPHERE,
                 size=[b.radius, 0, 0],
                 pos=[0, 0, -b.height / 2 + b.radius],
-                friction=[b.friction, 0.005, 0.0001],
-                rgba=[0.8, 0.1, 0.1, 1],
-                mass=0,
-                density=0,
+                **surface,
             )
         if scene.holder:
             holder = world.add_body(name="holder", mocap=True, pos=list(b.position), quat=list(_quat(b.orientation)))

@@ -166,7 +166,7 @@ def load_scenario(path: str | Path) -> Scenario:
 def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenario:
     f = Fields(data, "")
     kind = f.text("kind", KINDS)
-    robot, unlocked = _robot(f.raw("robot", "neodavid"))
+    robot = _robot(f.raw("robot", "neodavid"))
 
     o = Fields(f.raw("object", {}), "object")
     defaults = {"radius": 0.025, "height": 0.3, "mass": 0.5, "friction": 0.8, "com_offset": 0.0, "round_base": 0}
@@ -222,9 +222,10 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
     n_arm = len(robot.arm_active)
     # Table D.10's postures are neoDavid's 5 arm joints (another arm states its own); joints
     # unlocked for the simulation study hold their locked values there, at the same gain
-    base_sequence = load_mapping(CONTROLLERS_DIR / "sequence.yaml") if n_arm - len(unlocked) == 5 else {}
-    if base_sequence and unlocked:
-        held = [float(np.rad2deg(v)) for v in unlocked.values()]
+    freed = len(robot.unlocked)
+    base_sequence = load_mapping(CONTROLLERS_DIR / "sequence.yaml") if n_arm - freed == 5 else {}
+    if base_sequence and freed:
+        held = [float(v) for v in np.rad2deg(robot.home_arm[n_arm - freed :])]  # their locked values
         for key in ("pour_posture_deg", "place_posture_deg"):
             base_sequence[key] = [*base_sequence[key], *held]
         base_sequence["posture_gain"] = [*base_sequence["posture_gain"], *[1.0] * len(held)]
@@ -252,17 +253,16 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
 ROBOTS = ("neodavid", "allegro_xarm7")
 
 
-def _robot(raw: Any) -> tuple[RobotSpec, dict[str, float]]:
+def _robot(raw: Any) -> RobotSpec:
     """``robot: NAME`` or ``robot: {name: NAME, unlock: [JOINT, ...]}`` (locked arm joints made
-    active, see :meth:`RobotSpec.with_unlocked`); the robot and the unlocked joints' locked values."""
+    active, see :meth:`RobotSpec.with_unlocked`)."""
     f = Fields(raw if isinstance(raw, dict) else {"name": raw}, "robot")
     robot = load_spec(f.text("name", ROBOTS))
     unlock = f.raw("unlock", [])
     f.done()
     if not isinstance(unlock, list) or not all(isinstance(n, str) for n in unlock):
         raise ConfigError(f"robot.unlock: must be a list of joint names, got {unlock!r}")
-    held = {n: robot.arm_locked[n] for n in robot.arm_locked if n in unlock}
-    return (robot.with_unlocked(unlock) if unlock else robot), held
+    return robot.with_unlocked(unlock) if unlock else robot
 
 
 def _mapping(f: Fields, key: str) -> dict[str, Any]:
