@@ -37,3 +37,69 @@ def blended_velocity(
     k = blend(t, start, duration)
     out: FloatArray = k * posture_velocity(q, target, gain) + (1.0 - k) * np.asarray(before)
     return out
+
+
+class PostureMotion:
+    """What the arm does after a confirmed grasp: Eq. (D.1) toward ``q_{a,p}`` (pour), then the
+    same law toward ``q_{a,e}`` blended from the pour (place), then ``q_{a,e}`` held (reopen).
+    The state is the active arm joints [rad]; the motion their velocity [rad/s]."""
+
+    def __init__(self, pour_posture: FloatArray, place_posture: FloatArray, gain: FloatArray, blend_time: float):
+        self.pour_posture, self.place_posture = pour_posture, place_posture
+        self.gain, self.blend_time = gain, blend_time
+
+    def pour(self, t: float, since: float, q: FloatArray, before: FloatArray) -> FloatArray:
+        return blended_velocity(t, since, self.blend_time, q, self.pour_posture, self.gain, before)
+
+    def place(self, t: float, since: float, q: FloatArray) -> FloatArray:
+        pour = posture_velocity(q, self.pour_posture, self.gain)
+        return blended_velocity(t, since, self.blend_time, q, self.place_posture, self.gain, pour)
+
+    def rest(self, q: FloatArray) -> FloatArray:
+        return posture_velocity(q, self.place_posture, self.gain)
+
+
+class LiftMotion:
+    """What a floating hand does after a confirmed grasp (the arm's pour has no joints to move):
+    lift by ``lift`` [m] along the world's z, then carry by ``carry`` [m] along the world's
+    ``-x``, each over ``blend_time`` with ``k(τ)``, holding the orientation it had at the
+    confirmation. The state is the world pose (4×4) of ``{H}``; the motion its body twist
+    ``[v; ω]`` [m/s, rad/s], a pose servo of gain ``gain`` [1/s] on the path plus the path's
+    own velocity. Unlike Eq. (D.1) the approach twist is not blended out: the path starts at
+    rest, and a floating hand has no joints to keep smooth; blended in, the orientation
+    regulator of Eq. (20) would keep turning the hand after an object that turns with it."""
+
+    def __init__(self, blend_time: float, lift: float = 0.10, carry: float = 0.30, gain: float = 10.0) -> None:
+        self.blend_time, self.lift, self.carry, self.gain = blend_time, lift, carry, gain
+        self._start: FloatArray | None = None
+
+    def _path(self, t: float, since: float) -> tuple[FloatArray, FloatArray]:
+        """Position [m] and velocity [m/s] of the path in the world at ``t``."""
+        assert self._start is not None
+        T = self.blend_time
+        up, along = blend(t, since, T), blend(t, since + T, T)
+        rate = [2.5 * (1.0 - math.tanh(5.0 * (2.0 * (t - s) / T - 1.0)) ** 2) * 2.0 / T for s in (since, since + T)]
+        position = self._start[:3, 3] + np.array([-self.carry * along, 0.0, self.lift * up])
+        return position, np.array([-self.carry * rate[1], 0.0, self.lift * rate[0]])
+
+    def _servo(self, t: float, since: float, pose: FloatArray) -> FloatArray:
+        assert self._start is not None
+        target, velocity = self._path(t, since)
+        rotation = pose[:3, :3]
+        error = rotation @ self._start[:3, :3].T  # world rotation still to undo
+        angle = math.acos(max(-1.0, min(1.0, (np.trace(error) - 1.0) / 2.0)))
+        axis = np.array([error[2, 1] - error[1, 2], error[0, 2] - error[2, 0], error[1, 0] - error[0, 1]])
+        omega = -self.gain * (axis * (0.5 * angle / math.sin(angle)) if angle > 1e-9 else 0.5 * axis)
+        linear = velocity + self.gain * (target - pose[:3, 3])
+        return np.concatenate([rotation.T @ linear, rotation.T @ omega])
+
+    def pour(self, t: float, since: float, pose: FloatArray, before: FloatArray) -> FloatArray:
+        if self._start is None:
+            self._start = np.array(pose, dtype=np.float64)
+        return self._servo(t, since, pose)
+
+    def place(self, t: float, since: float, pose: FloatArray) -> FloatArray:
+        return self._servo(math.inf, 0.0, pose)
+
+    def rest(self, pose: FloatArray) -> FloatArray:
+        return self._servo(math.inf, 0.0, pose)

@@ -15,11 +15,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
+from typing import Protocol
 
 import numpy as np
 from fingerflow.controllers.grasp import GraspConfirmation
 from fingerflow.controllers.params import SequenceParams
-from fingerflow.controllers.pouring import blended_velocity
+from fingerflow.controllers.pouring import PostureMotion
 
 from fingerflow._checks import FloatArray
 
@@ -31,11 +32,24 @@ class Phase(Enum):
     REOPEN = "reopen"
 
 
+class Motion(Protocol):
+    """What carries the hand after a confirmed grasp, from its state (the arm's joints, or a
+    floating hand's pose) to its command (their velocity, or the hand's twist):
+    :class:`~fingerflow.controllers.pouring.PostureMotion`, :class:`~.pouring.LiftMotion`."""
+
+    def pour(self, t: float, since: float, state: FloatArray, before: FloatArray) -> FloatArray: ...
+
+    def place(self, t: float, since: float, state: FloatArray) -> FloatArray: ...
+
+    def rest(self, state: FloatArray) -> FloatArray: ...
+
+
 @dataclass(frozen=True)
 class Command:
-    """One tick of the sequence: the active arm joints' velocity [rad/s], finger targets [rad]."""
+    """One tick of the sequence: the carrier's motion (the active arm joints' velocity
+    [rad/s], or a floating hand's body twist [m/s, rad/s]) and the finger targets [rad]."""
 
-    arm_velocity: FloatArray
+    motion: FloatArray
     finger_targets: FloatArray
     phase: Phase
 
@@ -46,11 +60,14 @@ class GraspSequence:
 
     params: SequenceParams
     hand_cage: FloatArray
+    motion: Motion | None = None  # after the grasp; default: the arm's Eq. (D.1) with the params
     phase: Phase = Phase.APPROACH
     log: list[tuple[float, str]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         p = self.params
+        if self.motion is None:
+            self.motion = PostureMotion(p.pour_posture, p.place_posture, p.posture_gain, p.blend_time)
         self.confirmation = GraspConfirmation(p.torque_min, p.joints_min, p.hold_time)
         self._since = 0.0
         self._grip: FloatArray | None = None  # finger targets held after confirmation
@@ -63,14 +80,17 @@ class GraspSequence:
     def update(
         self,
         t: float,
-        q_arm: FloatArray,
+        state: FloatArray,
         finger_torques: FloatArray,
-        approach_velocity: FloatArray,
+        approach_motion: FloatArray,
         approach_fingers: FloatArray,
     ) -> Command:
-        """Advance to time ``t`` [s]: ``q_arm`` the measured active arm joints, ``finger_torques``
-        ``τ_ext``, and the approach controller's outputs (its ``q̇_{a,r}`` and ``q_{f,r}``)."""
+        """Advance to time ``t`` [s]: ``state`` the carrier's measured state (the active arm
+        joints), ``finger_torques`` ``τ_ext``, and the approach controller's outputs (its
+        ``q̇_{a,r}``, or a floating hand's twist, and ``q_{f,r}``)."""
         p = self.params
+        motion = self.motion
+        assert motion is not None
         if self.phase is Phase.APPROACH:
             held = self.confirmation.since is not None
             confirmed = self.confirmation.update(t, finger_torques)
@@ -86,17 +106,14 @@ class GraspSequence:
         if self.phase is Phase.PLACE and t - self._since >= p.place_time:
             self._enter(Phase.REOPEN, t)
         if self.phase is Phase.APPROACH:
-            velocity, fingers = np.asarray(approach_velocity, dtype=np.float64), approach_fingers
+            velocity, fingers = np.asarray(approach_motion, dtype=np.float64), approach_fingers
         elif self.phase is Phase.POUR:
-            velocity = blended_velocity(
-                t, self._since, p.blend_time, q_arm, p.pour_posture, p.posture_gain, approach_velocity
-            )
+            velocity = motion.pour(t, self._since, state, approach_motion)
             fingers = self._grip if self._grip is not None else approach_fingers
         elif self.phase is Phase.PLACE:
-            pour = -p.posture_gain * (q_arm - p.pour_posture)
-            velocity = blended_velocity(t, self._since, p.blend_time, q_arm, p.place_posture, p.posture_gain, pour)
+            velocity = motion.place(t, self._since, state)
             fingers = self._grip if self._grip is not None else approach_fingers
         else:
-            velocity = -p.posture_gain * (q_arm - p.place_posture)
+            velocity = motion.rest(state)
             fingers = self.hand_cage
         return Command(velocity, np.asarray(fingers, dtype=np.float64), self.phase)

@@ -12,6 +12,10 @@
   finger bases) and pairs that overlap in the home configuration (adjacent finger roots);
 * frames as bodies (``fusestatic`` off), so ``{H}``, ``{C}`` and the tips are bodies;
 * the scene (table, bottle) of ``robots.scene``.
+
+With ``plant.mount: floating`` the arm's bodies are removed and the palm link with its
+subtree (the hand) hangs from the world on a free joint ``hand_free``; the torso, head and
+camera stay where they are.
 """
 
 from __future__ import annotations
@@ -35,6 +39,12 @@ class MujocoIndex:
     frames: dict[str, int]  # frame name (``hand``, ``camera``, ``thumb_tip``, ...) → body id
     hand_bodies: tuple[int, ...]  # bodies of the hand (palm and fingers)
     excluded: tuple[tuple[str, str], ...]  # body pairs whose contacts are excluded
+    hand_free: int = -1  # the floating hand's free joint (``mount: floating``), else -1
+
+    @property
+    def joints(self) -> int:
+        """How many of the robot's joints the model has: all, or the fingers' (floating)."""
+        return len(self.qpos)
 
 
 def _robot_spec(robot: RobotSpec) -> mujoco.MjSpec:
@@ -46,6 +56,21 @@ def _robot_spec(robot: RobotSpec) -> mujoco.MjSpec:
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     return spec
+
+
+FREE_JOINT = "hand_free"
+
+
+def _float_hand(spec: mujoco.MjSpec, robot: RobotSpec) -> None:
+    """Remove the arm and put the palm link (the hand) on a free joint under the world."""
+    root = spec.joint(robot.arm_joints[0]).parent  # the arm's first moving link
+    donor = _robot_spec(robot)
+    spec.delete(root)
+    prefix = "floating/"
+    hand = spec.worldbody.add_frame().attach_body(donor.body(robot.palm_link), prefix, "")
+    for element in [hand, *hand.find_all(mujoco.mjtObj.mjOBJ_BODY), *hand.find_all(mujoco.mjtObj.mjOBJ_JOINT)]:
+        element.name = element.name.removeprefix(prefix)  # the only copy keeps the URDF's names
+    hand.add_freejoint(name=FREE_JOINT)
 
 
 def _hand_body_names(spec: mujoco.MjSpec, robot: RobotSpec) -> set[str]:
@@ -88,6 +113,10 @@ def _overlapping(model: mujoco.MjModel, qpos_sets: list[np.ndarray], robot_bodie
 def build_model(robot: RobotSpec, scene: Scene | None = None) -> tuple[mujoco.MjModel, MujocoIndex]:
     """Compile the robot's plant (and the scene): the model and the index into it."""
     spec = _robot_spec(robot)
+    floating = robot.plant.mount == "floating"
+    if floating:
+        _float_hand(spec, robot)
+    joint_names = robot.finger_joints if floating else robot.full_joints
     for body in spec.bodies:
         if body.name != "world":
             body.gravcomp = 1.0
@@ -104,7 +133,7 @@ def build_model(robot: RobotSpec, scene: Scene | None = None) -> tuple[mujoco.Mj
             geom.condim = 4
             geom.priority = 1  # the pad's parameters win against the object's
     joints = {j.name: j for j in spec.joints}
-    for name in robot.full_joints:
+    for name in joint_names:
         if name not in joints:
             raise ValueError(f"joint {name!r} is not in the URDF {robot.urdf}")
     for name in robot.finger_joints:
@@ -113,7 +142,7 @@ def build_model(robot: RobotSpec, scene: Scene | None = None) -> tuple[mujoco.Mj
         if robot.plant.finger_friction is not None:
             joints[name].frictionloss = robot.plant.finger_friction
     arm_gains, finger_gains = robot.plant.arm_servo, robot.plant.finger_servo
-    for name in robot.arm_joints:
+    for name in () if floating else robot.arm_joints:
         act = spec.add_actuator(name=f"{name}_servo", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.set_to_intvelocity(kp=arm_gains.kp, dampratio=arm_gains.dampratio, inheritrange=True)
     for name in robot.finger_joints:
@@ -131,6 +160,8 @@ def build_model(robot: RobotSpec, scene: Scene | None = None) -> tuple[mujoco.Mj
         q[len(robot.arm_joints) :] = fingers
         qpos = probe.qpos0.copy()
         for name, value in zip(robot.full_joints, q, strict=True):
+            if floating and name not in robot.finger_joints:
+                continue
             qpos[probe.jnt_qposadr[probe.joint(name).id]] = value
         qpos_sets.append(qpos)
     robot_bodies = set(range(1, probe.nbody))
@@ -148,7 +179,8 @@ def build_model(robot: RobotSpec, scene: Scene | None = None) -> tuple[mujoco.Mj
 def _index(
     model: mujoco.MjModel, robot: RobotSpec, hand_names: set[str], excluded: tuple[tuple[str, str], ...]
 ) -> MujocoIndex:
-    ids = [model.joint(name).id for name in robot.full_joints]
+    floating = robot.plant.mount == "floating"
+    ids = [model.joint(name).id for name in (robot.finger_joints if floating else robot.full_joints)]
     frames = {}
     for key, link in robot.frames.items():
         body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, link)
@@ -158,9 +190,10 @@ def _index(
     return MujocoIndex(
         qpos=np.array([model.jnt_qposadr[j] for j in ids]),
         dof=np.array([model.jnt_dofadr[j] for j in ids]),
-        arm_actuators=np.array([model.actuator(f"{n}_servo").id for n in robot.arm_joints]),
+        arm_actuators=np.array([model.actuator(f"{n}_servo").id for n in (() if floating else robot.arm_joints)], int),
         finger_actuators=np.array([model.actuator(f"{n}_servo").id for n in robot.finger_joints]),
         frames=frames,
         hand_bodies=tuple(sorted(model.body(n).id for n in hand_names)),
         excluded=excluded,
+        hand_free=model.joint(FREE_JOINT).id if floating else -1,
     )

@@ -6,12 +6,19 @@ the integrated-velocity servos and the finger targets ``q_{f,r}`` (Eq. (32)) to 
 position servos, then advances the physics by one timestep. The integrated reference is
 kept within ``MAX_REFERENCE_LEAD`` of the joint (anti-windup): an arm blocked by a collision
 pushes with a bounded force instead of winding its reference up to the joint limit.
+
+The robot's ``plant.arm_tracking: exact`` makes the active arm joints follow the velocity
+reference exactly (a kinematic arm: position and velocity set every timestep, within the
+position limits). With ``plant.mount: floating`` the hand alone is in the plant, on a free
+joint: :meth:`Plant.step_hand` moves it along a body twist exactly, and the configuration
+is the fingers'.
 """
 
 from __future__ import annotations
 
 import mujoco
 import numpy as np
+import pinocchio as pin
 from fingerflow.robots.mujoco_model import build_model
 from fingerflow.robots.scene import Scene
 from fingerflow.robots.spec import RobotSpec
@@ -35,8 +42,10 @@ class Plant:
         self.scene = scene or Scene()
         self.model, self.index = build_model(robot, self.scene)
         self.data = mujoco.MjData(self.model)
-        self._n_active = len(robot.arm_active)
-        self._n_arm = len(robot.arm_joints)
+        self.floating = robot.plant.mount == "floating"
+        self._exact = robot.plant.arm_tracking == "exact" and not self.floating
+        self._n_active = 0 if self.floating else len(robot.arm_active)
+        self._n_arm = 0 if self.floating else len(robot.arm_joints)
         self._arm_dofs = self.index.dof[: self._n_arm]
         self._velocity_limit = np.array(
             [
@@ -46,6 +55,13 @@ class Plant:
         )
         self._arm_act = self.model.actuator_actadr[self.index.arm_actuators]  # the servos' activations
         self._arm_qpos = self.index.qpos[: self._n_arm]
+        active = self.model.dof_jntid[self._arm_dofs[: self._n_active]]
+        self._active_range = self.model.jnt_range[active].T.copy()  # (2, n_active) [rad]
+        free = self.index.hand_free
+        self._free_qpos = int(self.model.jnt_qposadr[free]) if free >= 0 else -1
+        self._free_dof = int(self.model.jnt_dofadr[free]) if free >= 0 else -1
+        self._hand_pose: FloatArray = np.eye(4)  # the floating hand's commanded pose of {H} in the world
+        self._hand_offset: FloatArray = np.eye(4)  # {H} in the floating body's frame
         # the robot's bodies: everything below the world that is not the scene's
         scene_bodies = {"table", "bottle", "holder"}
         self._is_robot = np.array(
@@ -56,7 +72,7 @@ class Plant:
         )
         self._is_hand = np.zeros(self.model.nbody, dtype=bool)
         self._is_hand[list(self.index.hand_bodies)] = True
-        self.reset(robot.home())
+        self.reset(robot.home(), np.eye(4) if self.floating else None)
 
     @property
     def time(self) -> float:
@@ -66,45 +82,103 @@ class Plant:
     def timestep(self) -> float:
         return float(self.model.opt.timestep)
 
-    def reset(self, q_full: FloatArray) -> None:
+    def reset(self, q_full: FloatArray, hand_pose: FloatArray | None = None) -> None:
         """Put the robot at rest at ``q_full`` with its servos holding it there; the scene's
-        bodies go back to their initial poses."""
+        bodies go back to their initial poses. A floating hand takes its fingers from
+        ``q_full`` and needs ``hand_pose``, the world pose (4×4) of ``{H}``."""
         q = as_array("q_full", q_full, (len(self.robot.full_joints),))
         mujoco.mj_resetData(self.model, self.data)
-        self.data.qpos[self.index.qpos] = q
+        n_arm = len(self.robot.arm_joints)
+        if self.floating:
+            if hand_pose is None:
+                raise ValueError("a floating hand's reset needs hand_pose, the world pose of {H}")
+            mujoco.mj_forward(self.model, self.data)  # the hand at its free joint's zero pose
+            body = self._pose(self.model.jnt_bodyid[self.index.hand_free])
+            self._hand_offset = np.asarray(np.linalg.solve(body, self.frame_pose("hand")), dtype=np.float64)
+            self._hand_pose = as_array("hand_pose", hand_pose, (4, 4)).copy()
+            self._set_hand(np.zeros(6))
+        self.data.qpos[self.index.qpos] = q[n_arm - self._n_arm :]
         self.data.act[self._arm_act] = q[: self._n_arm]
-        self.data.ctrl[self.index.finger_actuators] = q[self._n_arm :]
+        self.data.ctrl[self.index.finger_actuators] = q[n_arm:]
         mujoco.mj_forward(self.model, self.data)
 
     def q(self) -> FloatArray:
-        """Joint encoders, full configuration [rad]."""
+        """Joint encoders [rad]: the full configuration (the fingers' alone for a floating hand)."""
         out: FloatArray = self.data.qpos[self.index.qpos].copy()
         return out
 
-    def qdot(self) -> FloatArray:
-        out: FloatArray = self.data.qvel[self.index.dof].copy()
+    def q_fingers(self) -> FloatArray:
+        """Finger joint encoders [rad]."""
+        out: FloatArray = self.data.qpos[self.index.qpos[self._n_arm :]].copy()
         return out
 
-    def arm_reference(self) -> FloatArray:
-        """The arm servos' integrated position references (active, then locked) [rad]."""
-        out: FloatArray = self.data.act[self._arm_act].copy()
-        return out
+    def _set_hand(self, twist: FloatArray) -> None:
+        """Put the floating body where the commanded ``{H}`` pose puts it, moving with the body
+        twist ``[v; ω]`` of ``{H}`` (MuJoCo's free joint: world linear velocity of the body's
+        origin, angular velocity in the body's frame)."""
+        body = self._hand_pose @ np.linalg.inv(self._hand_offset)
+        quat = np.empty(4)
+        mujoco.mju_mat2Quat(quat, body[:3, :3].ravel())
+        a, d = self._free_qpos, self._free_dof
+        self.data.qpos[a : a + 3] = body[:3, 3]
+        self.data.qpos[a + 3 : a + 7] = quat
+        rotation = self._hand_pose[:3, :3]
+        omega = rotation @ twist[3:]  # world
+        offset = body[:3, 3] - self._hand_pose[:3, 3]  # {H} origin to the body's origin
+        self.data.qvel[d : d + 3] = rotation @ twist[:3] + np.cross(omega, offset)
+        self.data.qvel[d + 3 : d + 6] = body[:3, :3].T @ omega
+
+    def step_hand(self, hand_twist: FloatArray, finger_targets: FloatArray, steps: int = 1) -> None:
+        """Move a floating hand along the body twist ``[v; ω]`` of ``{H}`` [m/s, rad/s]
+        exactly (its pose integrated on SE(3) and imposed every timestep, so contacts push
+        the object but never the hand) with ``q_{f,r}`` [rad] on the finger servos."""
+        if not self.floating:
+            raise ValueError(f"step_hand needs plant.mount: floating; robot {self.robot.name!r} is on its arm")
+        twist = as_array("hand_twist", hand_twist, (6,))
+        self.data.ctrl[self.index.finger_actuators] = as_array(
+            "finger_targets", finger_targets, (len(self.robot.finger_joints),)
+        )
+        motion = pin.exp6(pin.Motion(twist * self.timestep)).homogeneous  # body twist increment
+        for _ in range(steps):
+            self._hand_pose = self._hand_pose @ motion
+            self._set_hand(twist)
+            mujoco.mj_step(self.model, self.data)
 
     def step(self, arm_velocity: FloatArray, finger_targets: FloatArray, steps: int = 1) -> None:
         """Apply ``q̇_{a,r}`` (active arm joints) [rad/s] and ``q_{f,r}`` [rad] for ``steps``
         timesteps. The locked arm joints get a zero velocity reference."""
         n_fingers = len(self.robot.finger_joints)
+        if self.floating:
+            raise ValueError(f"robot {self.robot.name!r} is a floating hand: move it with step_hand")
         v = as_array("arm_velocity", arm_velocity, (self._n_active,))
         f = as_array("finger_targets", finger_targets, (n_fingers,))
         ctrl = self.data.ctrl
         ctrl[self.index.arm_actuators] = 0.0
-        ctrl[self.index.arm_actuators[: self._n_active]] = np.clip(v, -self._velocity_limit, self._velocity_limit)
+        v = np.clip(v, -self._velocity_limit, self._velocity_limit)
+        ctrl[self.index.arm_actuators[: self._n_active]] = v
         ctrl[self.index.finger_actuators] = f
-        mujoco.mj_step(self.model, self.data, nstep=steps)
+        if self._exact:
+            self._step_exact(v, steps)
+        else:
+            mujoco.mj_step(self.model, self.data, nstep=steps)
         # anti-windup: a blocked arm (a collision) must not integrate its reference away
         act = self._arm_act
         q = self.data.qpos[self._arm_qpos]
         self.data.act[act] = np.clip(self.data.act[act], q - MAX_REFERENCE_LEAD, q + MAX_REFERENCE_LEAD)
+
+    def _step_exact(self, velocity: FloatArray, steps: int) -> None:
+        """The active arm joints follow ``velocity`` exactly within their position limits."""
+        qpos, dofs = self._arm_qpos[: self._n_active], self._arm_dofs
+        low, high = self._active_range
+        for _ in range(steps):
+            q = self.data.qpos[qpos]
+            target = np.clip(q + velocity * self.timestep, low, high)
+            self.data.qvel[dofs] = 0.0
+            self.data.qvel[dofs[: self._n_active]] = (target - q) / self.timestep
+            self.data.act[self._arm_act] = self.data.qpos[self._arm_qpos]
+            mujoco.mj_step(self.model, self.data)
+            self.data.qpos[qpos] = target
+        mujoco.mj_forward(self.model, self.data)
 
     def frame_pose(self, frame: str) -> FloatArray:
         """World pose (4×4) of a named frame (``hand``, ``camera``, ``<finger>_tip``)."""

@@ -27,6 +27,8 @@ from fingerflow.params import FINGERS, FingerFlowParams
 
 ROBOTS_DIR = Path(__file__).resolve().parent
 FINGER_CONFIGURATIONS = ("hand_cage", "power_grasp")
+MOUNTS = ("arm", "floating")
+ARM_TRACKING = ("servo", "exact")
 
 
 @dataclass(frozen=True)
@@ -51,7 +53,19 @@ class PadContact:
 class PlantSettings:
     """MuJoCo plant settings. ``finger_damping`` [N m s/rad] and ``finger_friction`` [N m],
     when given, replace the URDF's ``<dynamics>`` of the finger joints (some public URDFs
-    carry values that make the fingers crawl)."""
+    carry values that make the fingers crawl).
+
+    ``mount`` and ``arm_tracking`` say what carries the hand (the rungs of the ladder study,
+    which remove one layer at a time on the same starts):
+
+    * ``mount: arm`` (default): the arm of the URDF; ``floating``: the hand alone on a free
+      joint whose pose and velocity follow the commanded twist exactly every timestep (the
+      arm's bodies are removed; the torso, head and camera stay). Contacts see the hand's
+      velocity, unlike a mocap body's, so it drags an object by friction as an arm would.
+    * ``arm_tracking: servo`` (default): the arm's integrated-velocity servos track the
+      velocity reference; ``exact``: the active arm joints follow it exactly (integrated
+      within their position limits every timestep), locked joints hold.
+    """
 
     timestep: float
     arm_servo: ServoGains
@@ -59,6 +73,16 @@ class PlantSettings:
     pads: PadContact
     finger_damping: float | None = None
     finger_friction: float | None = None
+    mount: str = "arm"
+    arm_tracking: str = "servo"
+
+    def __post_init__(self) -> None:
+        if self.mount not in MOUNTS:
+            raise ConfigError(f"robot.mount: must be one of {', '.join(MOUNTS)}, got {self.mount!r}")
+        if self.arm_tracking not in ARM_TRACKING:
+            raise ConfigError(
+                f"robot.arm_tracking: must be one of {', '.join(ARM_TRACKING)}, got {self.arm_tracking!r}"
+            )
 
 
 @dataclass(frozen=True)
@@ -118,6 +142,10 @@ class RobotSpec:
             home_arm=np.concatenate([self.home_arm, [self.arm_locked[n] for n in moved]]),
             unlocked=self.unlocked + tuple(moved),
         )
+
+    def with_plant(self, **changes: Any) -> RobotSpec:
+        """This robot with some plant settings replaced (``mount``, ``arm_tracking``, ...)."""
+        return replace(self, plant=replace(self.plant, **changes))
 
     def finger_flow_with(self, overrides: dict[str, Any]) -> FingerFlowParams:
         """This robot's Finger Flow file with some fields replaced (a scenario's, a replay's)."""

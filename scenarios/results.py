@@ -77,6 +77,19 @@ class ResultsFile:
         self._rows[trial] = row
 
 
+def mcnemar(first: list[bool], second: list[bool]) -> dict[str, Any]:
+    """Exact two-sided McNemar test of paired outcomes (the same starts under two conditions):
+    ``b`` pairs only the first succeeded in, ``c`` only the second, and ``p``, the binomial
+    probability of a split at least as uneven as ``b : c`` if either were as likely."""
+    if len(first) != len(second):
+        raise ValueError(f"paired outcomes need equal lengths, got {len(first)} and {len(second)}")
+    b = sum(1 for x, y in zip(first, second, strict=True) if x and not y)
+    c = sum(1 for x, y in zip(first, second, strict=True) if y and not x)
+    n, k = b + c, min(b, c)
+    p = 1.0 if n == 0 else min(1.0, 2.0 * sum(math.comb(n, i) for i in range(k + 1)) / 2.0**n)
+    return {"only_first": b, "only_second": c, "p": p}
+
+
 def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
     """Success rate with its 95 % interval, by start region and failure class.
 

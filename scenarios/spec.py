@@ -1,7 +1,8 @@
 """Scenario files: what a run simulates, validated on load; every error names the field.
 
     kind: roly_poly             # tabletop | swinging_bottle | handover | roly_poly
-    robot: neodavid             # or {name: neodavid, unlock: [wrist_1, wrist_2]}: a 7-DoF arm
+    robot: neodavid             # or {name: neodavid, unlock: [wrist_1, wrist_2]}: a 7-DoF arm;
+                                # mount: arm | floating, arm_tracking: servo | exact (the ladder)
     trials: 50
     seed: 0
     duration: 8.0               # [s] of simulated time per trial
@@ -32,7 +33,7 @@ import numpy as np
 from fingerflow.controllers.params import HERE as CONTROLLERS_DIR
 from fingerflow.controllers.params import IKParams, SequenceParams
 from fingerflow.robots.scene import Bottle
-from fingerflow.robots.spec import RobotSpec, load_spec
+from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec, load_spec
 from fingerflow.scenarios.tracker import TrackerParams
 
 from fingerflow._yaml import ConfigError, Fields, load_mapping
@@ -254,15 +255,19 @@ ROBOTS = ("neodavid", "allegro_xarm7")
 
 
 def _robot(raw: Any) -> RobotSpec:
-    """``robot: NAME`` or ``robot: {name: NAME, unlock: [JOINT, ...]}`` (locked arm joints made
-    active, see :meth:`RobotSpec.with_unlocked`)."""
+    """``robot: NAME`` or ``robot: {name: NAME, unlock: [JOINT, ...], mount: arm | floating,
+    arm_tracking: servo | exact}`` (locked arm joints made active, see
+    :meth:`RobotSpec.with_unlocked`; what carries the hand, see ``PlantSettings``)."""
     f = Fields(raw if isinstance(raw, dict) else {"name": raw}, "robot")
     robot = load_spec(f.text("name", ROBOTS))
     unlock = f.raw("unlock", [])
+    mount = f.text("mount", MOUNTS, robot.plant.mount)
+    tracking = f.text("arm_tracking", ARM_TRACKING, robot.plant.arm_tracking)
     f.done()
     if not isinstance(unlock, list) or not all(isinstance(n, str) for n in unlock):
         raise ConfigError(f"robot.unlock: must be a list of joint names, got {unlock!r}")
-    return robot.with_unlocked(unlock) if unlock else robot
+    robot = robot.with_unlocked(unlock) if unlock else robot
+    return robot.with_plant(mount=mount, arm_tracking=tracking)
 
 
 def _mapping(f: Fields, key: str) -> dict[str, Any]:

@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from fingerflow.scenarios.engine import Engine
-from fingerflow.scenarios.results import ResultsFile, wilson_interval
+from fingerflow.scenarios.results import ResultsFile, mcnemar, wilson_interval
 from fingerflow.scenarios.run import run_scenario
 from fingerflow.scenarios.spec import SHIPPED, Scenario, scenario_from_dict
 
@@ -147,7 +147,8 @@ def _hull_over(scenario: dict[str, Any], over: dict[str, Any], where: str) -> di
     """The robot's hull file (or the scenario's hull mapping) with ``over`` applied."""
     from fingerflow.robots.spec import load_spec
 
-    robot = load_spec(str(scenario.get("robot", "neodavid")))
+    robot_field = scenario.get("robot", "neodavid")
+    robot = load_spec(str(robot_field.get("name", "neodavid") if isinstance(robot_field, dict) else robot_field))
     own = load_mapping(robot.finger_flow_file)
     hull = scenario.get("controller", {}).get("finger_flow", {}).get("hull", own.get("hull"))
     if isinstance(hull, str):
@@ -167,8 +168,10 @@ def _mapping(f: Fields, key: str) -> dict[str, Any]:
 
 
 def cell_figures(rows: list[dict[str, Any]]) -> dict[str, Any]:
-    """A cell's successes and trials, overall and by start side, with the 95 % interval."""
+    """A cell's successes (held grasps) and trials, overall and by start side, with the 95 %
+    interval, and its grasps (confirmed within 8 cm of ``x*``, Table 2's criterion) the same way."""
     wins = sum(1 for r in rows if r["outcome"] == "success")
+    grasped = sum(1 for r in rows if r.get("grasped"))
     failures: dict[str, int] = {}
     for r in rows:
         if r["outcome"] != "success":
@@ -178,11 +181,28 @@ def cell_figures(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "trials": len(rows),
         "success_rate": wins / len(rows) if rows else 0.0,
         "ci95": list(wilson_interval(wins, len(rows))),
+        "grasped": grasped,
+        "grasped_ci95": list(wilson_interval(grasped, len(rows))),
         "failures": dict(sorted(failures.items())),
     }
     for side in SIDES:
         chosen = [r for r in rows if r.get("region") == side]
-        out[side] = {"successes": sum(1 for r in chosen if r["outcome"] == "success"), "trials": len(chosen)}
+        out[side] = {
+            "successes": sum(1 for r in chosen if r["outcome"] == "success"),
+            "grasped": sum(1 for r in chosen if r.get("grasped")),
+            "trials": len(chosen),
+        }
+    return out
+
+
+def paired_tests(first: list[dict[str, Any]], second: list[dict[str, Any]]) -> dict[str, Any]:
+    """McNemar's test of two cells on the trials both ran, for grasps and held grasps."""
+    a = {int(r["trial"]): r for r in first}
+    b = {int(r["trial"]): r for r in second}
+    common = sorted(set(a) & set(b))
+    out: dict[str, Any] = {"pairs": len(common)}
+    for key, won in (("grasped", lambda r: bool(r.get("grasped"))), ("held", lambda r: r["outcome"] == "success")):
+        out[key] = mcnemar([won(a[k]) for k in common], [won(b[k]) for k in common])
     return out
 
 
@@ -194,8 +214,9 @@ def markdown_table(figures: dict[str, Any], cells: list[str]) -> str:
     """A study's cells beside the paper's: successes by side, rate and 95 % interval,
     failure classes (the table ``docs/results.md`` quotes)."""
     lines = [
-        "| cell | dorsal | palmar | total | rate (95 % CI) | paper | failures |",
-        "|---|---|---|---|---|---|---|",
+        "| cell | dorsal | palmar | total | rate (95 % CI) | grasped (95 % CI): dorsal, palmar | "
+        "McNemar p vs the cell above (grasped, held) | paper | failures |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for name in cells:
         c = figures[name]
@@ -210,9 +231,16 @@ def markdown_table(figures: dict[str, Any], cells: list[str]) -> str:
         if "difference" in c:
             ours += f", {c['difference']:+.1%}"
         failures = ", ".join(f"{k} {v}" for k, v in sorted(c["failures"].items(), key=lambda kv: -kv[1]))
+        g_low, g_high = c["grasped_ci95"]
+        grasped = (
+            f"{c['grasped']}/{c['trials']} ({g_low:.0%}-{g_high:.0%}): "
+            f"{c['dorsal']['grasped']}/{c['dorsal']['trials']}, {c['palmar']['grasped']}/{c['palmar']['trials']}"
+        )
+        paired = c.get("vs_previous")
+        versus = f"{paired['grasped']['p']:.2g}, {paired['held']['p']:.2g}" if paired else ""
         lines.append(
-            f"| {name} | {_count(c['dorsal'])} | {_count(c['palmar'])} | {_count(c)} | {ours} | "
-            f"{'; '.join(said)} | {failures} |"
+            f"| {name} | {_count(c['dorsal'])} | {_count(c['palmar'])} | {_count(c)} | {ours} | {grasped} | "
+            f"{versus} | {'; '.join(said)} | {failures} |"
         )
     return "\n".join(lines)
 
@@ -246,6 +274,11 @@ def run_study(
         paper = {k: ({"successes": v[0], "trials": v[1]} if isinstance(v, tuple) else v) for k, v in cell.paper.items()}
         figures[cell.name] = {**cell_figures(rows), "paper": paper, "wall_s": time.perf_counter() - started}
     baseline = study.cells[0].name
+    for before, cell in zip(study.cells, study.cells[1:], strict=False):  # each cell against the one before
+        figures[cell.name]["vs_previous"] = {
+            "cell": before.name,
+            **paired_tests(all_rows[before.name], all_rows[cell.name]),
+        }
     if any("difference" in c.paper for c in study.cells):  # Table 4: each hull against the first cell
         for cell in study.cells:
             figures[cell.name]["difference"] = figures[cell.name]["success_rate"] - figures[baseline]["success_rate"]

@@ -31,7 +31,9 @@ class TrackerParams:
     """The tracker model. rate_hz [Hz]; latency [s]; position_noise [m] (σ per axis);
     orientation_noise_deg [deg] (σ of the angle of a random-axis rotation); dropout (share of
     samples lost); hold_time [s] (how long the last estimate is used before the track counts
-    as lost); occlusion (whether the line of sight is tested)."""
+    as lost); occlusion (whether the line of sight is tested); perfect: the true pose at every
+    control tick (no rate, latency, noise, dropout or occlusion: the ladder study's perfect
+    perception)."""
 
     rate_hz: float = 30.0
     latency: float = 0.033
@@ -40,6 +42,7 @@ class TrackerParams:
     dropout: float = 0.0
     hold_time: float = 0.3
     occlusion: bool = True
+    perfect: bool = False
 
     @staticmethod
     def from_dict(data: Any, where: str = "tracker") -> TrackerParams:
@@ -52,6 +55,7 @@ class TrackerParams:
             dropout=f.number("dropout", 0.0, minimum=0.0, maximum=1.0),
             hold_time=f.number("hold_time", 0.3, minimum=0.0),
             occlusion=f.flag("occlusion", True),
+            perfect=f.flag("perfect", False),
         )
         f.done()
         return params
@@ -105,6 +109,10 @@ class Tracker:
     def observe(self, t: float, true_pose_in_camera: FloatArray) -> None:
         """Advance to time ``t`` [s]; take a sample if one is due (object pose in ``{C}``)."""
         p = self.params
+        if p.perfect:
+            self.counts.samples += 1
+            self._latest = (t, np.array(true_pose_in_camera, dtype=np.float64))
+            return
         while t + 1e-12 >= self._next_sample:
             taken = t  # the pose seen is the one at this tick
             self._next_sample += self._period

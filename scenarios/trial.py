@@ -29,10 +29,11 @@ from typing import Any
 import numpy as np
 from fingerflow.controllers.baselines import PBVS, OpenLoopFF
 from fingerflow.controllers.ik import DifferentialIK
-from fingerflow.controllers.sequence import GraspSequence, Phase
+from fingerflow.controllers.sequence import Phase
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.plant import Plant
 from fingerflow.robots.scene import Scene, Table
+from fingerflow.scenarios.carrier import make_carrier
 from fingerflow.scenarios.spec import Scenario
 from fingerflow.scenarios.tracker import Tracker
 
@@ -236,7 +237,10 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
 
 
 def _clear_start(spec: Any, scene: Scene, q_arm: FloatArray) -> bool:
-    plant = Plant(spec, scene)
+    """Whether the arm at ``q_arm`` keeps the hand clear of the scene and sees the object;
+    judged on the arm whatever carries the hand in the trial, so every rung of the ladder
+    study starts from the same hand poses."""
+    plant = Plant(spec.with_plant(mount="arm"), scene)
     q = spec.home()
     q[: len(q_arm)] = q_arm
     plant.reset(q)
@@ -272,17 +276,17 @@ def run_trial(
     setup = draw_setup(scenario, trial, robot)
     rng = _rng(scenario, trial + 1_000_003)
     plant = Plant(spec, setup.scene)
-    q0 = spec.home()
-    q0[: len(setup.q_arm)] = setup.q_arm
-    plant.reset(q0)
+    ff = FingerFlow(scenario.controller.finger_flow)
+    torque_body = "bottle" if scenario.torque_source == "object" else None
+    carrier = make_carrier(
+        plant, robot, DifferentialIK(robot, scenario.controller.ik), scenario.sequence, ff.params.hand_cage
+    )
+    carrier.reset(setup.q_arm, spec.home_fingers)
+    sequence = carrier.sequence
     bottle_id = plant.model.body("bottle").id
     dof = plant.model.jnt_dofadr[plant.model.joint("bottle_free").id]
     plant.data.qvel[dof : dof + 3] = setup.bottle_velocity
-    ff = FingerFlow(scenario.controller.finger_flow)
-    ik = DifferentialIK(robot, scenario.controller.ik)
     tracker = Tracker(scenario.tracker, rng, occluded=lambda: not plant.sees("bottle"))
-    sequence = GraspSequence(scenario.sequence, ff.params.hand_cage)
-    n_arm, n_active = len(spec.arm_joints), len(spec.arm_active)
     per_tick = round(1.0 / (scenario.controller.rate_hz * plant.timestep))
     dt = per_tick * plant.timestep
     camera = plant.frame_pose("camera")  # the head is fixed: {C} never moves
@@ -311,13 +315,13 @@ def run_trial(
         peak_speed = max(peak_speed, speed)
         tracker.observe(t, to_camera @ truth)
         estimate = tracker.estimate(t)
-        q = plant.q()
-        hand = robot.frame_pose(q, "hand")
+        hand = carrier.hand_pose()
+        q_fingers = carrier.q_fingers()
         x_true = hand[:3, :3].T @ (truth[:3, 3] - hand[:3, 3])
         if estimate.pose is None:
             lost_time += dt
-            arm_velocity = np.zeros(n_active)
             out: StepResult | None = None
+            x = x_true
         else:
             seen = camera @ estimate.pose
             x = hand[:3, :3].T @ (seen[:3, 3] - hand[:3, 3])
@@ -328,22 +332,21 @@ def run_trial(
             if isinstance(controller, OpenLoopFF):
                 out = controller.step(t - t_plan, np.asarray(np.linalg.solve(hand_at_plan, hand), dtype=np.float64))
             else:
-                out = controller.step(x, rotation, q[n_arm:])
-            arm_velocity = ik.solve(q[:n_active], out.hand_twist, point=x).velocity
+                out = controller.step(x, rotation, q_fingers)
             fingers = np.asarray(out.finger_targets)
-        torques = plant.finger_torques("bottle" if scenario.torque_source == "object" else None)
-        command = sequence.update(t, q[:n_active], torques, arm_velocity, fingers)
+        torques = plant.finger_torques(torque_body)
+        phase = carrier.command(t, None if out is None else out.hand_twist, x, fingers, torques)
         closing = out.closing if out is not None else 0.0
-        if sequence.phase is Phase.APPROACH:
+        if phase is Phase.APPROACH:
             closest = min(closest, float(np.linalg.norm(x_true - ff.attractor)))
-        link = plant.hand_link_touching(bottle_id) if sequence.phase is Phase.APPROACH else None
+        link = plant.hand_link_touching(bottle_id) if phase is Phase.APPROACH else None
         if link is not None and first_touch is None:
             seen_x = x if estimate.pose is not None else None
             first_touch = {
                 "time": t,
                 "link": link,
                 "closing": closing,
-                "gamma": float(ff.hull(q[n_arm:]).gamma(x_true[None])[0]),
+                "gamma": float(ff.hull(q_fingers).gamma(x_true[None])[0]),
                 "tracker_error": None if seen_x is None else float(np.linalg.norm(seen_x - x_true)),
                 "object_speed": speed,
             }
@@ -351,7 +354,7 @@ def run_trial(
             touched_before_cage = True
         if spin_at_contact is None and np.any(np.abs(torques) > 0):
             spin_at_contact = _spin(truth)
-        if confirmed_at is None and sequence.phase is not Phase.APPROACH:
+        if confirmed_at is None and phase is not Phase.APPROACH:
             confirmed_at = t
             distance_at_confirm = float(np.linalg.norm(x_true - ff.attractor))
             spin_at_confirm = _spin(truth)
@@ -374,7 +377,7 @@ def run_trial(
             observer(
                 {
                     "t": t,
-                    "q": q,
+                    "q": plant.q(),
                     "hand": hand,
                     "object": truth,
                     "x": x_true,
@@ -383,27 +386,28 @@ def run_trial(
                     "finger_flow": ff,
                 }
             )
-        plant.step(command.arm_velocity, command.finger_targets, steps=per_tick)
+        carrier.step(per_tick)
         if trajectory_dir is not None and t >= next_record:
             next_record += 1.0 / RECORD_RATE
             record["t"].append(t)
-            record["q"].append(q)
+            record["q"].append(plant.q())
             record["object"].append(truth)
             record["hand"].append(hand)
             record["x"].append(x_true)
             record["twist"].append(np.zeros(6) if out is None else np.asarray(out.hand_twist))
-            record["phase"].append(sequence.phase.value)
+            record["phase"].append(phase.value)
             record["closing"].append(closing)
             record["engaged"].append(sequence.confirmation.engaged)
             record["touching"].append(link is not None)
     final = plant.body_pose("bottle")
-    hand = robot.frame_pose(plant.q(), "hand")
+    hand = carrier.hand_pose()
     x_end = hand[:3, :3].T @ (final[:3, 3] - hand[:3, 3])
-    held = confirmed_at is not None and float(np.linalg.norm(x_end - ff.attractor)) < HELD_DISTANCE
+    grasped = confirmed_at is not None and distance_at_confirm < HELD_DISTANCE
+    held = grasped and float(np.linalg.norm(x_end - ff.attractor)) < HELD_DISTANCE
     if held:
         outcome = "success"
     elif confirmed_at is not None:
-        outcome = "dropped" if distance_at_confirm < HELD_DISTANCE else "false_confirmation"
+        outcome = "dropped" if grasped else "false_confirmation"
     elif touched_before_cage:
         outcome = "finger_collision"
     elif fell or float(final[2, 3]) < start_height - 0.1:
@@ -416,7 +420,7 @@ def run_trial(
     if trajectory_dir is not None:
         trajectory_dir.mkdir(parents=True, exist_ok=True)
         arrays: dict[str, Any] = {k: np.asarray(v) for k, v in record.items()}
-        arrays["joint_names"] = np.array(spec.full_joints)
+        arrays["joint_names"] = np.array(spec.finger_joints if plant.floating else spec.full_joints)
         arrays["robot"] = np.array(spec.name)
         b, table = setup.scene.bottle, setup.scene.table
         assert b is not None
@@ -428,6 +432,8 @@ def run_trial(
     return {
         "trial": trial,
         "outcome": outcome,
+        "grasped": grasped,
+        "held": held,
         "region": setup.region,
         "time_to_grasp": confirmed_at,
         "object_peak_speed": peak_speed,
@@ -435,8 +441,8 @@ def run_trial(
         "in_cage": None if confirmed_at is None else in_cage,
         "closest_distance": closest,
         "first_touch": first_touch,
-        "ik_fallbacks": int(ik.counts["fallback"]),
-        "ik_soft": int(ik.counts["soft"]),
+        "ik_fallbacks": carrier.ik_counts().get("fallback", 0),
+        "ik_soft": carrier.ik_counts().get("soft", 0),
         "tracker_lost_s": lost_time,
         "tracker_occluded": tracker.counts.occluded,
         "start_x": [float(v) for v in hand_start_x(setup, robot, scenario)],

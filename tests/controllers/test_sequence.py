@@ -14,7 +14,7 @@ def _run(torque_of_t, seconds: float = 14.0):  # type: ignore[no-untyped-def]
     for k in range(round(seconds / dt)):
         t = k * dt
         cmd = seq.update(t, q, torque_of_t(t), np.full(5, 0.1), np.full(20, 0.5))
-        q = q + cmd.arm_velocity * dt
+        q = q + cmd.motion * dt
         phases.append(cmd.phase)
     return seq, q, phases
 

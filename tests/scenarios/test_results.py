@@ -45,3 +45,16 @@ def test_wilson_interval_matches_known_values() -> None:
     low, high = wilson_interval(0, 134)
     assert low == 0.0 and high == pytest.approx(0.0279, abs=1e-3)
     assert wilson_interval(0, 0) == (0.0, 1.0)
+
+
+def test_mcnemar_exact_p_values() -> None:
+    from fingerflow.scenarios.results import mcnemar
+
+    same = mcnemar([True, False, True], [True, False, True])
+    assert same == {"only_first": 0, "only_second": 0, "p": 1.0}
+    five = mcnemar([False] * 5 + [True] * 3, [True] * 5 + [True] * 3)  # 0 : 5 discordant pairs
+    assert five["only_second"] == 5 and five["p"] == pytest.approx(2 / 32)
+    ten = mcnemar([True] + [False] * 9, [False] + [True] * 9)  # 1 : 9
+    assert ten["p"] == pytest.approx(2 * (1 + 10) / 1024)
+    with pytest.raises(ValueError, match="equal lengths"):
+        mcnemar([True], [True, False])

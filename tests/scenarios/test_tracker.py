@@ -84,3 +84,17 @@ def test_bad_tracker_fields_are_named() -> None:
         TrackerParams.from_dict({"rate_hz": 0})
     with pytest.raises(ConfigError, match=r"tracker.dropout: must be <= 1"):
         TrackerParams.from_dict({"dropout": 2})
+
+
+def test_a_perfect_tracker_gives_the_true_pose_at_every_tick() -> None:
+    params = TrackerParams.from_dict({"perfect": True, "dropout": 0.9, "position_noise": 0.1})
+    seen = []
+    tracker = Tracker(params, np.random.default_rng(0), occluded=lambda: True)
+    for k in range(5):
+        pose = np.eye(4)
+        pose[:3, 3] = [0.001 * k, 0.0, 0.5]
+        tracker.observe(k * 0.001, pose)
+        estimate = tracker.estimate(k * 0.001)
+        assert estimate.pose is not None and estimate.status == "fresh"
+        seen.append(estimate.pose[0, 3])
+    assert seen == [0.001 * k for k in range(5)]

@@ -77,8 +77,41 @@ def test_a_cylinder_at_rest_at_the_attractor_is_grasped_held_and_poured(tmp_path
     scenario = scenario_from_dict(data, tmp_path)
     for trial in range(2):
         row = run_trial(scenario, trial)
-        assert row["outcome"] == "success", row
+        assert row["outcome"] == "success" and row["grasped"] and row["held"], row
         assert 1.0 < row["time_to_grasp"] < 2.0 and row["distance_at_confirmation"] < 0.01
+
+
+def test_every_rung_of_the_ladder_starts_from_the_same_hand_pose(tmp_path: Path) -> None:
+    """The ladder's rungs (robot.mount, robot.arm_tracking, tracker.perfect) change what carries
+    the hand and what it sees, never the start: the first recorded {H} and object poses agree;
+    and a floating hand grasps, lifts and carries the cylinder at rest at x*."""
+    base = {**load_mapping(SHIPPED["roly_poly"]), "duration": 0.2, "seed": 4}
+    rungs = {
+        "shipped": {},
+        "exact_arm": {"tracker": {"perfect": True}, "robot": {"name": "neodavid", "arm_tracking": "exact"}},
+        "floating": {"tracker": {"perfect": True}, "robot": {"name": "neodavid", "mount": "floating"}},
+    }
+    first = {}
+    for name, over in rungs.items():
+        scenario = scenario_from_dict({**base, **over}, tmp_path, name)
+        row = run_trial(scenario, 0, tmp_path / name)
+        saved = np.load(tmp_path / name / "trial_00000.npz")
+        first[name] = (saved["hand"][0], saved["object"][0], row["start_x"])
+        if name == "floating":
+            assert saved["q"].shape[1] == len(scenario.robot.finger_joints) and row["ik_soft"] == 0
+    for name in ("exact_arm", "floating"):
+        assert np.abs(first[name][0] - first["shipped"][0]).max() < 1e-9
+        assert np.abs(first[name][1] - first["shipped"][1]).max() < 1e-9
+        assert first[name][2] == first["shipped"][2]
+    at_rest = {
+        **load_mapping(SHIPPED["roly_poly"]),
+        **rungs["floating"],
+        "setup": {"initial_speed": [0.0, 0.0], "start_distance": [0.0, 0.002], "side": "palmar"},
+    }
+    row = run_trial(scenario_from_dict(at_rest, tmp_path), 0)
+    assert row["outcome"] == "success" and row["grasped"] and row["held"], row
+    with pytest.raises(ConfigError, match=r"robot.mount: must be one of \['arm', 'floating'\], got 'rail'"):
+        scenario_from_dict({"kind": "roly_poly", "robot": {"name": "neodavid", "mount": "rail"}}, tmp_path)
 
 
 def test_finger_flow_grasps_from_dorsal_starts_where_pbvs_does_not(tmp_path: Path) -> None:

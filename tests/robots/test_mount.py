@@ -1,0 +1,73 @@
+"""What carries the hand (the ladder's rungs): a floating hand follows its twist exactly and
+drags what it touches; an exactly tracking arm follows its velocity reference within limits."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from fingerflow.robots.pinocchio_model import PinocchioRobot
+from fingerflow.robots.plant import Plant
+from fingerflow.robots.scene import Bottle, Scene, Table
+from fingerflow.robots.spec import RobotSpec
+
+from fingerflow._yaml import ConfigError
+
+
+def test_a_floating_hand_follows_its_body_twist_exactly(spec: RobotSpec) -> None:
+    floating = spec.with_plant(mount="floating")
+    plant = Plant(floating)
+    start = PinocchioRobot(spec).frame_pose(spec.home(), "hand")
+    plant.reset(spec.home(), hand_pose=start)
+    assert np.abs(plant.frame_pose("hand") - start).max() < 1e-12
+    assert plant.q().shape == (len(spec.finger_joints),)
+    twist = np.array([0.1, -0.05, 0.02, 0.3, -0.2, 0.4])
+    plant.step_hand(twist, spec.finger_configuration("hand_cage"), steps=round(1.0 / plant.timestep))
+    expected = start @ pin.exp6(pin.Motion(twist * 1.0)).homogeneous
+    assert np.abs(plant.frame_pose("hand") - expected).max() < 1e-9
+    with pytest.raises(ValueError, match="step_hand"):
+        plant.step(np.zeros(len(spec.arm_active)), spec.finger_configuration("hand_cage"))
+
+
+def test_a_floating_hand_drags_an_object_by_friction(neodavid: RobotSpec) -> None:
+    """Contacts see the floating hand's velocity (unlike a mocap body's, which drags nothing):
+    a palm lowered onto a squat box-like bottle and moved sideways carries it along."""
+    puck = Bottle(position=(0.55, -0.2, 1.03), radius=0.04, height=0.06, mass=0.1, friction=0.3)
+    spec = neodavid
+    plant = Plant(spec.with_plant(mount="floating"), Scene(table=Table(), bottle=puck))
+    hand = np.eye(4)
+    hand[:3, :3] = np.diag([1.0, -1.0, -1.0])  # x3, out of the palm, points down
+    hand[:3, 3] = [0.55, -0.2, 1.25]
+    plant.reset(spec.home(), hand_pose=hand)
+    cage = spec.finger_configuration("hand_cage")
+    bottle_id = plant.model.body("bottle").id
+    for _ in range(4000):  # down along x3 until the hand touches, then press for 0.3 s
+        plant.step_hand(np.array([0.0, 0.0, 0.05, 0.0, 0.0, 0.0]), cage, steps=1)
+        if plant.hand_link_touching(bottle_id) is not None:
+            break
+    assert plant.hand_link_touching(bottle_id) is not None
+    plant.step_hand(np.array([0.0, 0.0, 0.05, 0.0, 0.0, 0.0]), cage, steps=300)
+    start = plant.body_pose("bottle")[:3, 3].copy()
+    # along the world's +y: {H}'s y is the world's -y
+    plant.step_hand(np.array([0.0, -0.1, 0.0, 0.0, 0.0, 0.0]), cage, steps=500)
+    moved = plant.body_pose("bottle")[:3, 3] - start
+    assert moved[1] > 0.03, moved
+
+
+def test_an_exact_arm_follows_its_velocity_within_the_limits(spec: RobotSpec) -> None:
+    plant = Plant(spec.with_plant(arm_tracking="exact"))
+    plant.reset(spec.home())
+    n = len(spec.arm_active)
+    velocity = np.zeros(n)
+    velocity[0], velocity[1], velocity[3] = 0.2, -1.0, -0.3  # neoDavid's shoulder_2 runs into its limit
+    plant.step(velocity, spec.finger_configuration("hand_cage"), steps=500)
+    limits = PinocchioRobot(spec).limits()
+    expected = np.clip(spec.home()[:n] + velocity * 0.5, limits.lower[:n], limits.upper[:n])
+    assert np.abs(plant.q()[:n] - expected).max() < 1e-9
+
+
+def test_mount_and_tracking_are_validated(spec: RobotSpec) -> None:
+    with pytest.raises(ConfigError, match=r"robot.mount: .*'wheels'"):
+        spec.with_plant(mount="wheels")
+    with pytest.raises(ConfigError, match=r"robot.arm_tracking: .*'perfect'"):
+        spec.with_plant(arm_tracking="perfect")
