@@ -104,6 +104,38 @@ def cmd_reach(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
+def cmd_closing(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.closing import choose_finger_gain, closing_check, closing_starts
+
+    if args.starts < 1:
+        raise SystemExit(f"fingerflow closing: --starts must be >= 1, got {args.starts}")
+    ff = _controller(args)
+    starts = closing_starts(ff, args.starts, args.seed)
+    if not args.choose:
+        return closing_figures(closing_check(ff, starts, args.seed))
+    try:
+        gain, reports = choose_finger_gain(ff, starts, args.seed)
+    except ValueError as error:
+        raise SystemExit(f"fingerflow closing: {error}") from error
+    out: dict[str, Any] = {"chosen_finger_gain": [float(g) for g in gain]}
+    for report in reports:
+        key = "x".join(f"{g:g}" for g in report.finger_gain)
+        out[key] = closing_figures(report)
+    return out
+
+
+def closing_figures(report: Any) -> dict[str, Any]:
+    """A :class:`~fingerflow.closing.ClosingReport` as printed figures."""
+    return {
+        "finger_gain": list(report.finger_gain),
+        "starts": report.starts,
+        "reached": report.reached,
+        "entered_before_caged": report.entered,
+        "min_gamma_uncaged": report.min_gamma_uncaged,
+        "passed": report.passed,
+    }
+
+
 def add_command(parent: Any, name: str, help_text: str, func: Command, params: bool = True) -> argparse.ArgumentParser:
     """Add a subcommand that prints figures: it gets ``--json`` (and ``--params``)."""
     p: argparse.ArgumentParser = parent.add_parser(name, help=help_text, description=help_text)
@@ -152,6 +184,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--duration", type=float, default=5.0)
     p.add_argument("--finger-lag", type=float, default=0.05, help="finger time constant [s]")
     p.add_argument("--cage", action="store_true", help="hold the fingers in the hand cage")
+
+    p = add("closing", "the paper's rule for Q_f: the object is caged before the fingers close", cmd_closing)
+    p.add_argument("--starts", type=int, default=100, help="starts of the verify sweep")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--choose", action="store_true", help="try the paper's Q_f, then larger palm-plane gains")
     _plugins(sub, bench)
     return parser
 

@@ -30,13 +30,17 @@ def exp_so3(omega: FloatArray) -> FloatArray:
 
 @dataclass(frozen=True)
 class ReachOutcome:
-    """End of one kinematic reach: the object's final pose error and the fingers' state."""
+    """End of one kinematic reach: the object's final pose error and the fingers' state, and
+    the smallest ``Γ`` the object's centre met (on the hull posed at the fingers of each
+    step) while it was still outside the cage, farther than ``caged_distance`` from ``x*``
+    (``Γ < 1``: the closing fingers' hull ran into the object on its way in)."""
 
     position_error_m: float
     rotation_error_deg: float
     finger_error_rad: float
     final_region: Region
     time_s: float
+    min_gamma_uncaged: float = float("inf")
 
 
 def reach(
@@ -47,13 +51,20 @@ def reach(
     dt: float = 1e-3,
     close_fingers: bool = False,
     finger_time_constant: float = 0.05,
+    caged_distance: float | None = None,
 ) -> ReachOutcome:
     """Run the loop from an object pose given in the initial hand frame ``{H}`` (the world).
 
     Args:
-        close_fingers: fingers track ``finger_targets`` (lag ``finger_time_constant`` [s])
-            instead of holding the hand cage.
+        close_fingers: fingers track ``finger_targets`` (lag ``finger_time_constant`` [s];
+            ``0``: exactly) instead of holding the hand cage.
+        caged_distance: [m] how close to ``x*`` the object counts as caged (default ``r_o``).
     """
+    if finger_time_constant < 0.0 or not np.isfinite(finger_time_constant):
+        raise ValueError(f"finger_time_constant must be a finite number >= 0, got {finger_time_constant!r}")
+    caged = ff.params.object_radius if caged_distance is None else caged_distance
+    follow = 1.0 if finger_time_constant == 0.0 else min(1.0, dt / finger_time_constant)
+    min_gamma = np.inf
     p = ff.params
     hand_r = np.eye(3)
     hand_p = np.zeros(3)
@@ -66,11 +77,13 @@ def reach(
         x = hand_r.T @ (obj_p - hand_p)
         out = ff.step(x, hand_r.T @ obj_r, q)
         region = out.region
+        if float(np.linalg.norm(x - ff.attractor)) > caged:
+            min_gamma = min(min_gamma, out.gamma)
         v, w = out.hand_twist[:3], out.hand_twist[3:]
         hand_p = hand_p + hand_r @ v * dt
         hand_r = hand_r @ exp_so3(w * dt)
         if close_fingers:
-            q = q + (out.finger_targets - q) * min(1.0, dt / finger_time_constant)
+            q = q + (out.finger_targets - q) * follow
     x = hand_r.T @ (obj_p - hand_p)
     rel = hand_r.T @ obj_r @ p.desired_rotation.T
     cos = np.clip(0.5 * (np.trace(rel) - 1.0), -1.0, 1.0)
@@ -80,6 +93,7 @@ def reach(
         finger_error_rad=float(np.abs(q - p.power_grasp).max()),
         final_region=region,
         time_s=steps * dt,
+        min_gamma_uncaged=float(min_gamma),
     )
 
 

@@ -5,6 +5,8 @@
 * Limits: MuJoCo's joint ranges and force limits equal Pinocchio's (both from the URDF).
 * Coverage (``robots.coverage``) at the hand cage, at the power grasp and at configurations
   in between.
+* The closing rule (``fingerflow.closing``): with the robot's ``Q_f``, the object is caged
+  before the fingers close, from every start of the ``verify`` sweep.
 """
 
 from __future__ import annotations
@@ -22,6 +24,8 @@ from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.spec import RobotSpec
 
 from fingerflow._checks import FloatArray
+from fingerflow.closing import closing_check, closing_starts
+from fingerflow.controller import FingerFlow
 
 
 def rotation_angle(a: FloatArray, b: FloatArray) -> float:
@@ -133,4 +137,17 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
         "void_between_median": float(np.median([c.void for c in mids])),
         "worst_outside_cage_m": c_cage.worst_outside_m,
         "surface_points": c_cage.points,
+    }
+
+
+def closing_rule(spec: RobotSpec, starts: int, seed: int) -> dict[str, Any]:
+    """The closing rule's check with the robot's own Finger Flow parameters."""
+    ff = FingerFlow(spec.finger_flow)
+    report = closing_check(ff, closing_starts(ff, starts, seed), seed)
+    return {
+        "closing_finger_gain": list(report.finger_gain),
+        "closing_starts": report.starts,
+        "closing_reached": report.reached,
+        "closing_entered_before_caged": report.entered,
+        "closing_passed": report.passed,
     }

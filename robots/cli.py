@@ -13,13 +13,14 @@ from fingerflow.cli import add_command
 
 
 def cmd_check(args: argparse.Namespace) -> dict[str, Any]:
-    from fingerflow.robots.check import hull_coverage, kinematics
+    from fingerflow.robots.check import closing_rule, hull_coverage, kinematics
 
     spec = load_spec(args.name)
     rng = np.random.default_rng(args.seed)
     figures: dict[str, Any] = {"robot": spec.name}
     figures.update(kinematics(spec, args.configurations, rng))
     figures.update(hull_coverage(spec, rng, between=args.between))
+    figures.update(closing_rule(spec, args.starts, 0 if args.seed is None else args.seed))
     return figures
 
 
@@ -40,11 +41,18 @@ def cmd_list(args: argparse.Namespace) -> dict[str, Any]:
 def register(sub: Any, bench: Any) -> None:
     robot = sub.add_parser("robot", help="robot models: check, bench, list")
     group = robot.add_subparsers(dest="robot_command", required=True)
-    p = add_command(group, "check", "kinematics of the three loaders and the hull's coverage", cmd_check, params=False)
+    p = add_command(
+        group,
+        "check",
+        "kinematics of the three loaders, the hull's coverage, the closing rule",
+        cmd_check,
+        params=False,
+    )
     p.add_argument("name", help=f"robot name ({', '.join(available())}) or path of a robot.yaml")
     p.add_argument("--configurations", type=int, default=1000, help="random configurations for the kinematics")
     p.add_argument("--between", type=int, default=10, help="finger configurations between cage and power grasp")
     p.add_argument("--seed", type=int, default=None)
+    p.add_argument("--starts", type=int, default=100, help="starts of the closing rule's check (Q_f)")
     p = add_command(group, "bench", "mj_step with table and bottle; Pinocchio FK + Jacobian", cmd_bench, params=False)
     p.add_argument("name", help="robot name or path of a robot.yaml")
     p.add_argument("--steps", type=int, default=2000)

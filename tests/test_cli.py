@@ -37,3 +37,17 @@ def test_reach_json(capsys: pytest.CaptureFixture[str]) -> None:
 def test_bad_parameter_file_is_a_clear_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["reach", "--params", str(tmp_path / "missing.yaml")]) == 2
     assert "missing.yaml" in capsys.readouterr().err
+
+
+def test_closing_json(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["closing", "--starts", "2", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert figures["starts"] == 2 and figures["finger_gain"] == [80.0, 1.0, 260.0]
+    assert figures["reached"] + figures["entered_before_caged"] >= 0 and isinstance(figures["passed"], bool)
+    with pytest.raises(SystemExit, match="--starts must be >= 1, got 0"):
+        main(["closing", "--starts", "0"])
+
+
+def test_reach_with_fingers_following_exactly(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["reach", "--trials", "1", "--duration", "1", "--finger-lag", "0", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["trials"] == 1

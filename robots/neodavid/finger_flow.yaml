@@ -11,6 +11,12 @@ power_grasp:
   middle: [0.0, 1.0, 1.0, 0.8]
   ring:   [0.0, 1.0, 1.0, 0.8]
   little: [0.0, 1.2, 0.8, 0.6]
+# Q_f of Eq. (33) is still Table D.9's diag(80, 1, 260), which breaks the paper's own rule on
+# this hand (`fingerflow robot check neodavid`: the closing hull reaches the object's centre
+# before it is caged from 53 of 100 sweep starts). The rule's choice for this hand,
+# `fingerflow closing --choose --params FILE-WITH-THE-PAPER'S-Q_f`, is [1280.0, 1280.0, 260.0]
+# (robots/neodavid/README.md); it becomes the default once the closed loop on the arm is
+# measured with it (select it in a scenario: controller.finger_flow.finger_gain).
 # Where lag or a push puts the object's centre inside the hull, slide along it instead of
 # stopping (the paper's law stops there, Sec. 6.4.3).
 inside: slide

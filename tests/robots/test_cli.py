@@ -8,13 +8,14 @@ from fingerflow.cli import main
 
 
 def test_robot_check_prints_the_figures_as_json(capsys: pytest.CaptureFixture[str]) -> None:
-    assert (
-        main(["robot", "check", "neodavid", "--configurations", "20", "--between", "1", "--seed", "3", "--json"]) == 0
-    )
+    args = ["robot", "check", "neodavid", "--configurations", "20", "--between", "1", "--seed", "3"]
+    assert main([*args, "--starts", "4", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     for key in ("coverage_cage", "void_cage", "coverage_power", "fk_max_error_m"):
         assert isinstance(figures[key], float)
     assert figures["fk_max_error_m"] < 1e-6
+    assert figures["closing_finger_gain"] == [80.0, 1.0, 260.0] and figures["closing_starts"] == 4
+    assert isinstance(figures["closing_passed"], bool) and 0 <= figures["closing_reached"] <= 4
 
 
 def test_robot_bench_and_list(capsys: pytest.CaptureFixture[str]) -> None:

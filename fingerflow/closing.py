@@ -1,0 +1,126 @@
+"""The paper's rule for the finger gain ``Q_f`` of Eq. (33), as a check.
+
+Sec. 5, after Eq. (33): ``Q_f`` is "chosen heuristically ensuring the object enters the hand
+cage before the fingers close". Table D.9's ``Q_f = diag(80, 1, 260)`` is that choice for
+DLR's hand; on another hand (or another hull) it need not be. The rule, made checkable: in the
+kinematic closed loop (:func:`fingerflow.kinematic.reach`: the hand follows the twist exactly,
+the object stands still, the fingers follow ``q_{f,r}(ε)``), from every start of the
+``verify`` sweep (:func:`fingerflow.verify.sample_starts`, the hand cage's hull),
+
+* the object reaches ``x*`` (within ``tolerance``), and
+* until it is caged (within ``r_o`` of ``x*``), the hull posed at the closing fingers never
+  reaches its centre (``Γ ≥ 1``): the fingers never close over the object's path.
+
+:func:`choose_finger_gain` applies the rule: the controller's own ``Q_f`` (the paper's) if it
+passes, else the smallest palm-plane gain ``diag(k q_1, k q_1, q_3)``, ``k = 2, 4, 8, ...``,
+that does. The palm-plane gains are taken equal because the hull is a surface of revolution
+about ``x3`` and the flow acts in the object's own meridian plane: an object comes in along
+any meridian, so the cage must stay open alike in all of them (Table D.9's ``q_2 = 1`` closes
+the fingers on an object 30 cm off to the side along ``x2``: ``ε = 0.91``).
+
+The fingers follow their targets with a lag (``finger_time_constant``): the plant's finger
+servos reach a new target with a time constant of about 0.05 s (neoDavid's README).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from fingerflow._checks import FloatArray
+from fingerflow.controller import FingerFlow
+from fingerflow.kinematic import random_rotation, reach
+from fingerflow.verify import sample_starts
+
+
+@dataclass(frozen=True)
+class ClosingReport:
+    """The rule's check over ``starts`` starts: how many reached ``x*``, how many had the
+    closing hull reach the object's centre before it was caged, the smallest such ``Γ``."""
+
+    finger_gain: tuple[float, float, float]
+    starts: int
+    reached: int
+    entered: int
+    min_gamma_uncaged: float
+    worst_start: tuple[float, float, float] | None
+
+    @property
+    def passed(self) -> bool:
+        return self.reached == self.starts and self.entered == 0
+
+
+def closing_starts(ff: FingerFlow, count: int, seed: int, radius: float = 0.35) -> FloatArray:
+    """``count`` starts of the ``verify`` sweep in ``B(x*, radius)`` outside the hand cage's hull."""
+    return sample_starts(ff.hull(ff.params.hand_cage), ff.attractor, count, radius, np.random.default_rng(seed))
+
+
+def closing_check(
+    ff: FingerFlow,
+    starts: FloatArray,
+    seed: int = 0,
+    duration: float = 6.0,
+    dt: float = 1e-3,
+    finger_time_constant: float = 0.05,
+    tolerance: float = 0.01,
+) -> ClosingReport:
+    """Run the rule's check from every row of ``starts`` (object centres in ``{H}`` [m], each
+    with a random orientation from ``seed``); fingers follow ``q_{f,r}`` with the given lag [s]
+    (``0``: exactly). The loop runs at the controller's rate (``dt`` = 1 ms, as every shipped
+    scenario): at 2 ms its own discretisation lets a start near the hull cross ``Γ = 1`` by
+    0.3 % with the fingers held in the cage, which is not the closing law's doing."""
+    rng = np.random.default_rng(seed)
+    reached = entered = 0
+    lowest, worst = np.inf, None
+    for start in np.asarray(starts, dtype=np.float64):
+        out = reach(
+            ff,
+            start,
+            random_rotation(rng),
+            duration=duration,
+            dt=dt,
+            close_fingers=True,
+            finger_time_constant=finger_time_constant,
+        )
+        reached += int(out.position_error_m <= tolerance)
+        entered += int(out.min_gamma_uncaged < 1.0)
+        if out.min_gamma_uncaged < lowest:
+            lowest, worst = out.min_gamma_uncaged, (float(start[0]), float(start[1]), float(start[2]))
+    g = ff.params.finger_gain
+    return ClosingReport(
+        finger_gain=(float(g[0]), float(g[1]), float(g[2])),
+        starts=len(starts),
+        reached=reached,
+        entered=entered,
+        min_gamma_uncaged=float(lowest),
+        worst_start=worst,
+    )
+
+
+def finger_gain_candidates(paper: FloatArray, largest: float = 64.0) -> list[FloatArray]:
+    """The gains :func:`choose_finger_gain` tries, in order: ``paper``, then
+    ``diag(k q_1, k q_1, q_3)`` for ``k = 2, 4, ...`` up to ``largest``."""
+    out = [np.asarray(paper, dtype=np.float64)]
+    k = 2.0
+    while k <= largest:
+        out.append(np.array([k * paper[0], k * paper[0], paper[2]]))
+        k *= 2.0
+    return out
+
+
+def choose_finger_gain(
+    ff: FingerFlow, starts: FloatArray, seed: int = 0, finger_time_constant: float = 0.05
+) -> tuple[FloatArray, list[ClosingReport]]:
+    """The first of :func:`finger_gain_candidates` (from the controller's own ``Q_f``) that
+    passes :func:`closing_check` from ``starts``, with the report of every gain tried. Raises
+    ``ValueError`` if none passes."""
+    reports = []
+    for gain in finger_gain_candidates(ff.params.finger_gain):
+        report = closing_check(
+            FingerFlow(replace(ff.params, finger_gain=gain)), starts, seed, finger_time_constant=finger_time_constant
+        )
+        reports.append(report)
+        if report.passed:
+            return gain, reports
+    raise ValueError(f"no finger gain passes the closing rule; the last tried: {reports[-1]}")
