@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pinocchio as pin
 
 from fingerflow._checks import FloatArray
 
@@ -22,6 +23,12 @@ def blend(t: float, start: float, duration: float = 2.0) -> float:
     ``duration`` [s] (``τ`` runs over [0, 2])."""
     tau = 2.0 * (t - start) / duration
     return 0.5 * (1.0 + math.tanh(5.0 * (tau - 1.0)))
+
+
+def blend_rate(t: float, start: float, duration: float = 2.0) -> float:
+    """``dk/dt`` [1/s] of :func:`blend`: ``5 (1 - tanh²(5 (τ - 1))) / duration``."""
+    tau = 2.0 * (t - start) / duration
+    return 5.0 * (1.0 - math.tanh(5.0 * (tau - 1.0)) ** 2) / duration
 
 
 def posture_velocity(q: FloatArray, target: FloatArray, gain: FloatArray) -> FloatArray:
@@ -78,18 +85,15 @@ class LiftMotion:
         assert self._start is not None
         T = self.blend_time
         up, along = blend(t, since, T), blend(t, since + T, T)
-        rate = [2.5 * (1.0 - math.tanh(5.0 * (2.0 * (t - s) / T - 1.0)) ** 2) * 2.0 / T for s in (since, since + T)]
         position = self._start[:3, 3] + np.array([-self.carry * along, 0.0, self.lift * up])
-        return position, np.array([-self.carry * rate[1], 0.0, self.lift * rate[0]])
+        velocity = np.array([-self.carry * blend_rate(t, since + T, T), 0.0, self.lift * blend_rate(t, since, T)])
+        return position, velocity
 
     def _servo(self, t: float, since: float, pose: FloatArray) -> FloatArray:
         assert self._start is not None
         target, velocity = self._path(t, since)
         rotation = pose[:3, :3]
-        error = rotation @ self._start[:3, :3].T  # world rotation still to undo
-        angle = math.acos(max(-1.0, min(1.0, (np.trace(error) - 1.0) / 2.0)))
-        axis = np.array([error[2, 1] - error[1, 2], error[0, 2] - error[2, 0], error[1, 0] - error[0, 1]])
-        omega = -self.gain * (axis * (0.5 * angle / math.sin(angle)) if angle > 1e-9 else 0.5 * axis)
+        omega = -self.gain * pin.log3(rotation @ self._start[:3, :3].T)  # the world rotation still to undo
         linear = velocity + self.gain * (target - pose[:3, 3])
         return np.concatenate([rotation.T @ linear, rotation.T @ omega])
 

@@ -41,11 +41,6 @@ class MujocoIndex:
     excluded: tuple[tuple[str, str], ...]  # body pairs whose contacts are excluded
     hand_free: int = -1  # the floating hand's free joint (``mount: floating``), else -1
 
-    @property
-    def joints(self) -> int:
-        """How many of the robot's joints the model has: all, or the fingers' (floating)."""
-        return len(self.qpos)
-
 
 def _robot_spec(robot: RobotSpec) -> mujoco.MjSpec:
     spec = mujoco.MjSpec.from_file(str(robot.urdf))

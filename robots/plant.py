@@ -61,7 +61,7 @@ class Plant:
         self._free_qpos = int(self.model.jnt_qposadr[free]) if free >= 0 else -1
         self._free_dof = int(self.model.jnt_dofadr[free]) if free >= 0 else -1
         self._hand_pose: FloatArray = np.eye(4)  # the floating hand's commanded pose of {H} in the world
-        self._hand_offset: FloatArray = np.eye(4)  # {H} in the floating body's frame
+        self._body_in_hand: FloatArray = np.eye(4)  # the floating body's frame in {H} (constant)
         # the robot's bodies: everything below the world that is not the scene's
         scene_bodies = {"table", "bottle", "holder"}
         self._is_robot = np.array(
@@ -94,7 +94,7 @@ class Plant:
                 raise ValueError("a floating hand's reset needs hand_pose, the world pose of {H}")
             mujoco.mj_forward(self.model, self.data)  # the hand at its free joint's zero pose
             body = self._pose(self.model.jnt_bodyid[self.index.hand_free])
-            self._hand_offset = np.asarray(np.linalg.solve(body, self.frame_pose("hand")), dtype=np.float64)
+            self._body_in_hand = np.asarray(np.linalg.solve(self.frame_pose("hand"), body), dtype=np.float64)
             self._hand_pose = as_array("hand_pose", hand_pose, (4, 4)).copy()
             self._set_hand(np.zeros(6))
         self.data.qpos[self.index.qpos] = q[n_arm - self._n_arm :]
@@ -116,7 +116,7 @@ class Plant:
         """Put the floating body where the commanded ``{H}`` pose puts it, moving with the body
         twist ``[v; ω]`` of ``{H}`` (MuJoCo's free joint: world linear velocity of the body's
         origin, angular velocity in the body's frame)."""
-        body = self._hand_pose @ np.linalg.inv(self._hand_offset)
+        body = self._hand_pose @ self._body_in_hand
         quat = np.empty(4)
         mujoco.mju_mat2Quat(quat, body[:3, :3].ravel())
         a, d = self._free_qpos, self._free_dof
