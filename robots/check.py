@@ -4,7 +4,8 @@
   yourdfpy must agree on the world pose of ``{H}``, ``{C}`` and every fingertip.
 * Limits: MuJoCo's joint ranges and force limits equal Pinocchio's (both from the URDF).
 * Coverage (``robots.coverage``) at the hand cage, at the power grasp and at configurations
-  in between.
+  in between; clearance (an object of the robot's ``r_o`` at ``Γ = 1`` does not overlap the
+  hand) at ``ε`` = 0, 0.25, 0.5, 0.75, 1 of Eq. (32).
 * The closing rule (``fingerflow.closing``): with the robot's ``Q_f``, the object is caged
   before the fingers close, from every start of the ``verify`` sweep.
 """
@@ -18,7 +19,7 @@ from typing import Any
 import mujoco
 import numpy as np
 import yourdfpy
-from fingerflow.robots.coverage import coverage
+from fingerflow.robots.coverage import clearance, coverage
 from fingerflow.robots.mujoco_model import build_model
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.spec import RobotSpec
@@ -114,7 +115,7 @@ def kinematics(spec: RobotSpec, n: int, rng: np.random.Generator) -> dict[str, A
 
 def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) -> dict[str, Any]:
     """Coverage and void at the hand cage, the power grasp and ``between`` configurations
-    spaced evenly between them (the arm at home)."""
+    spaced evenly between them, and clearance at five closings (the arm at home)."""
     robot = PinocchioRobot(spec)
     cage, power = spec.finger_configuration("hand_cage"), spec.finger_configuration("power_grasp")
     n_arm = len(spec.arm_joints)
@@ -127,6 +128,8 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
     c_cage = coverage(robot, at(cage), rng)
     c_power = coverage(robot, at(power), rng)
     mids = [coverage(robot, at(cage + (power - cage) * s), rng) for s in np.linspace(0, 1, between + 2)[1:-1]]
+    r_o = spec.finger_flow.object_radius
+    clear = {e: clearance(robot, at(cage + (power - cage) * e), rng, r_o) for e in (0.0, 0.25, 0.5, 0.75, 1.0)}
     return {
         "coverage_cage": c_cage.coverage,
         "void_cage": c_cage.void,
@@ -137,6 +140,9 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
         "void_between_median": float(np.median([c.void for c in mids])),
         "worst_outside_cage_m": c_cage.worst_outside_m,
         "surface_points": c_cage.points,
+        "clearance_object_radius_m": r_o,
+        **{f"clearance_eps_{e:g}": c.clearance for e, c in clear.items()},
+        "clearance_worst_overlap_cage_m": clear[0.0].worst_overlap_m,
     }
 
 

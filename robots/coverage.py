@@ -11,6 +11,13 @@ URDF) is posed by forward kinematics and expressed in ``{H}``. Then
   Carlo over a box around the hull).
 
 The paper designs its hull to cover the hand while keeping the void small (Sec. 3.1).
+
+* **clearance** = the share of those surface points ``p`` whose offset ``p + r_o n(p)`` along
+  the outward normal lies in the *extended* hull (``Γ ≤ 1`` with the object radius and the
+  hull's inflation, as the controller sees it): where it does not, an object of radius ``r_o``
+  whose centre the flow keeps at ``Γ = 1`` overlaps the hand there. The extended hull of
+  Eq. (A.13) pads by ``r_o/2`` per side; a covering hull padded by ``r_o`` (``inflation: 1``,
+  the Minkowski sum) clears every point it covers.
 """
 
 from __future__ import annotations
@@ -142,6 +149,49 @@ def surface_points(primitives: list[Primitive], n: int, rng: np.random.Generator
             total += int(keep.sum())
     out = np.concatenate(chunks)
     return out[rng.permutation(len(out))[:n]]
+
+
+def outward_normals(primitives: list[Primitive], points: FloatArray, step: float = 1e-6) -> FloatArray:
+    """Unit outward normals (N, 3) of the union of primitives at surface ``points``: the
+    central-difference gradient of the union's signed distance (the smallest)."""
+
+    def distance(x: FloatArray) -> FloatArray:
+        out: FloatArray = np.min([prim.signed_distance(x) for prim in primitives], axis=0)
+        return out
+
+    grad = np.column_stack(
+        [(distance(points + step * e) - distance(points - step * e)) / (2 * step) for e in np.eye(3)]
+    )
+    norms = np.linalg.norm(grad, axis=1, keepdims=True)
+    result: FloatArray = grad / np.maximum(norms, 1e-12)
+    return result
+
+
+@dataclass(frozen=True)
+class Clearance:
+    clearance: float  # share of the hand's surface an object of radius r_o at Γ >= 1 cannot reach
+    worst_overlap_m: float  # largest first-order depth by which such an object overlaps the hand
+    object_radius: float  # r_o [m]
+
+
+def clearance(
+    robot: PinocchioRobot,
+    q_full: FloatArray,
+    rng: np.random.Generator,
+    object_radius: float,
+    surface_samples: int = 6000,
+) -> Clearance:
+    """Clearance of the robot's extended hull (its inflation, ``r_o = object_radius``) at ``q_full``."""
+    robot.forward(q_full)
+    prims = hand_primitives(robot, q_full)
+    q_fingers = q_full[len(robot.spec.arm_joints) :]
+    hull = HandHull(robot.spec.finger_flow.hull, q_fingers, object_radius=object_radius)
+    pts = surface_points(prims, surface_samples, rng)
+    offset = pts + object_radius * outward_normals(prims, pts)
+    gamma = hull.gamma(offset)
+    clear = gamma <= 1.0 + GAMMA_TOLERANCE
+    worst = float(np.max((np.sqrt(gamma[~clear]) - 1.0) * hull.half_width)) if np.any(~clear) else 0.0
+    return Clearance(clearance=float(clear.mean()), worst_overlap_m=worst, object_radius=object_radius)
 
 
 @dataclass(frozen=True)

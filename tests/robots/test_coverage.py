@@ -72,3 +72,28 @@ def test_coverage_falls_with_a_thinner_hull(neodavid: RobotSpec, rng: np.random.
     thin = coverage(robot, q, rng, surface_samples=3000, volume_samples=20000)
     assert thin.coverage < full.coverage - 0.2
     assert thin.worst_outside_m > 0.004
+
+
+def test_outward_normals_of_a_sphere_point_away_from_its_centre(rng: np.random.Generator) -> None:
+    from fingerflow.robots.coverage import outward_normals
+
+    ball = Primitive("sphere", (0.02,), _pose(rng))
+    pts = ball.sample(500, rng)
+    radial = (pts - ball.pose[:3, 3]) / 0.02
+    assert np.abs(outward_normals([ball], pts) - radial).max() < 1e-6
+
+
+def test_a_minkowski_hull_clears_the_hand_that_the_papers_inflation_overlaps(neodavid: RobotSpec) -> None:
+    """The clearance rule (issue 13): an object of radius r_o held at Γ = 1 must not overlap the
+    hand. The paper's r_o/2 padding (Eq. (A.13)) leaves most of the covered hand within reach
+    of such an object; the full r_o padding clears what the hull covers."""
+    from fingerflow.robots.coverage import clearance
+
+    q = neodavid.home()  # fingers in the hand cage
+    paper = clearance(PinocchioRobot(neodavid), q, np.random.default_rng(0), 0.03)
+    hull = replace(neodavid.finger_flow.hull, inflation=1.0)
+    minkowski_spec = replace(neodavid, finger_flow=replace(neodavid.finger_flow, hull=hull))
+    minkowski = clearance(PinocchioRobot(minkowski_spec), q, np.random.default_rng(0), 0.03)
+    covered = coverage(PinocchioRobot(neodavid), q, np.random.default_rng(0), volume_samples=1000).coverage
+    assert paper.clearance < 0.5 < 0.95 <= minkowski.clearance
+    assert minkowski.clearance >= covered - 0.02  # it clears (about) every point it covers
