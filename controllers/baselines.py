@@ -15,6 +15,7 @@ Both return :class:`fingerflow.controller.StepResult`, like :meth:`FingerFlow.st
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from fingerflow._checks import FloatArray, as_array
 from fingerflow.controller import FingerFlow, StepResult
@@ -110,7 +111,7 @@ class OpenLoopFF:
             pose = as_array("hand", hand, (4, 4))
             r, p = pose[:3, :3], pose[:3, 3]
             twist[:3] += self.tracking_gain * (r.T @ (goal_p - p))
-            twist[3:] += self.tracking_gain * log_so3(r.T @ goal_r)
+            twist[3:] += self.tracking_gain * pin.log3(r.T @ goal_r)
         twist.flags.writeable = False
         return StepResult(
             twist,
@@ -123,21 +124,3 @@ class OpenLoopFF:
             planned.closing,
             planned.saturated,
         )
-
-
-def log_so3(rotation: FloatArray) -> FloatArray:
-    """``θ u`` (3,) [rad] of a rotation matrix (the inverse of ``exp_so3``)."""
-    cos = float(np.clip(0.5 * (np.trace(rotation) - 1.0), -1.0, 1.0))
-    angle = float(np.arccos(cos))
-    axis = np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0], rotation[1, 0] - rotation[0, 1]])
-    if angle < 1e-9:
-        small: FloatArray = 0.5 * axis
-        return small
-    if np.pi - angle < 1e-6:  # half a turn: the axis from the symmetric part
-        u = np.sqrt(np.maximum((np.diag(rotation) + 1.0) / 2.0, 0.0))
-        i = int(np.argmax(u))
-        u = (rotation[:, i] + np.eye(3)[:, i]) / (2.0 * u[i])
-        half: FloatArray = angle * u / np.linalg.norm(u)
-        return half
-    result: FloatArray = angle / (2.0 * np.sin(angle)) * axis
-    return result

@@ -7,11 +7,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from fingerflow._checks import FloatArray
+
+if TYPE_CHECKING:
+    from fingerflow.robots.spec import RobotSpec
 from fingerflow._yaml import ConfigError, Fields, load_mapping
 
 HERE = Path(__file__).resolve().parent
@@ -87,12 +90,23 @@ class SequenceParams:
     place_time: float
 
     @staticmethod
-    def from_yaml(path: str | Path, n_arm: int) -> SequenceParams:
-        return SequenceParams.from_dict(load_mapping(path), n_arm)
+    def for_robot(robot: RobotSpec, overrides: dict[str, Any] | None = None, where: str = "sequence") -> SequenceParams:
+        """``controllers/sequence.yaml`` under the robot's ``sequence.yaml``, under ``overrides``.
+        Arm joints unlocked for a run (:meth:`RobotSpec.with_unlocked`) hold their locked values
+        in the postures, at gain 1, so the robot's file speaks of its own active joints."""
+        data = {**load_mapping(HERE / "sequence.yaml"), **load_mapping(robot.sequence_file)}
+        held = [float(v) for v in np.rad2deg(robot.home_arm[len(robot.arm_active) - len(robot.unlocked) :])]
+        for key in ("pour_posture_deg", "place_posture_deg", "posture_gain"):
+            if held and isinstance(data.get(key), list):
+                data[key] = [*data[key], *([1.0] * len(held) if key == "posture_gain" else held)]
+        return SequenceParams.from_dict({**data, **(overrides or {})}, len(robot.arm_active), where)
 
     @staticmethod
-    def default(n_arm: int = 5) -> SequenceParams:
-        return SequenceParams.from_yaml(HERE / "sequence.yaml", n_arm)
+    def default() -> SequenceParams:
+        """neoDavid's (Table D.10)."""
+        from fingerflow.robots.spec import load_spec
+
+        return SequenceParams.for_robot(load_spec("neodavid"))
 
     @staticmethod
     def from_dict(data: Any, n_arm: int, where: str = "sequence") -> SequenceParams:

@@ -104,6 +104,8 @@ class RobotSpec:
         package_dirs: folders that ``package://`` mesh paths resolve against.
         folder: the robot's folder (its ``robot.yaml``); finger_flow_file: its Finger Flow file.
         unlocked: the arm joints locked in ``robot.yaml`` and made active (:meth:`with_unlocked`).
+        sequence_file: the robot's grasp-sequence file (``sequence.yaml``: the pouring and
+            placing postures of its active arm joints, how many finger joints confirm a grasp).
     """
 
     name: str
@@ -123,6 +125,7 @@ class RobotSpec:
     folder: Path = ROBOTS_DIR
     finger_flow_file: Path = ROBOTS_DIR
     unlocked: tuple[str, ...] = ()
+    sequence_file: Path = ROBOTS_DIR
 
     def with_unlocked(self, names: tuple[str, ...] | list[str]) -> RobotSpec:
         """This robot with some locked arm joints made active (appended to ``arm_active`` in
@@ -250,6 +253,9 @@ def spec_from_dict(data: Any, base: Path) -> RobotSpec:
     if not isinstance(ff_raw, str):
         raise ConfigError(f"robot.finger_flow: must be a file name, got {ff_raw!r}")
     finger_flow = FingerFlowParams.from_yaml(base / ff_raw)
+    sequence_raw = f.raw("sequence")
+    if not isinstance(sequence_raw, str) or not (base / sequence_raw).is_file():
+        raise ConfigError(f"robot.sequence: must name the robot's grasp-sequence file, got {sequence_raw!r}")
 
     frames = Fields(f.raw("frames"), "robot.frames")
     hand_frame, camera_frame, palm_link = frames.raw("hand"), frames.raw("camera"), frames.raw("palm")
@@ -340,4 +346,5 @@ def spec_from_dict(data: Any, base: Path) -> RobotSpec:
         package_dirs=package_dirs,
         folder=base,
         finger_flow_file=base / ff_raw,
+        sequence_file=base / sequence_raw,
     )

@@ -15,7 +15,7 @@
     object: {radius: 0.025, height: 0.3, mass: 0.5, friction: 0.8, com_offset: 0.0, round_base: false}
                                 # hand_friction: against the hand's pads (default: the pads')
     tracker: {rate_hz: 30}      # any field of the tracker model
-    sequence: {}                # any field of controllers/sequence.yaml
+    sequence: {}                # any field of controllers/sequence.yaml or the robot's sequence.yaml
     torque_source: external     # external: every contact outside the robot (the paper's
                                 # estimate); object: only the object's (ideal sensing)
     setup: {...}                # the kind's own parameters (see ``SETUPS``)
@@ -29,7 +29,6 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from fingerflow.controllers.params import HERE as CONTROLLERS_DIR
 from fingerflow.controllers.params import IKParams, SequenceParams
 from fingerflow.robots.scene import Bottle
@@ -220,17 +219,7 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
         )
 
     tracker = TrackerParams.from_dict(f.raw("tracker", {}))
-    n_arm = len(robot.arm_active)
-    # Table D.10's postures are neoDavid's 5 arm joints (another arm states its own); joints
-    # unlocked for the simulation study hold their locked values there, at the same gain
-    freed = len(robot.unlocked)
-    base_sequence = load_mapping(CONTROLLERS_DIR / "sequence.yaml") if n_arm - freed == 5 else {}
-    if base_sequence and freed:
-        held = [float(v) for v in np.rad2deg(robot.home_arm[n_arm - freed :])]  # their locked values
-        for key in ("pour_posture_deg", "place_posture_deg"):
-            base_sequence[key] = [*base_sequence[key], *held]
-        base_sequence["posture_gain"] = [*base_sequence["posture_gain"], *[1.0] * len(held)]
-    sequence = SequenceParams.from_dict({**base_sequence, **_mapping(f, "sequence")}, n_arm)
+    sequence = SequenceParams.for_robot(robot, _mapping(f, "sequence"))
     output = Path(str(f.raw("output", f"results/{name}")))
     scenario = Scenario(
         name=name,

@@ -3,6 +3,7 @@
 name: allegro_xarm7
 urdf: compose.py                 # composed at load time from example-robot-data (see compose.py)
 finger_flow: finger_flow.yaml
+sequence: sequence.yaml          # grasp confirmation and pour/place postures (over controllers/sequence.yaml)
 frames:
   hand: hand                     # {H}, added by compose.py
   camera: camera                 # {C}, a fixed camera on a mast

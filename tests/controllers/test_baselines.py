@@ -56,7 +56,7 @@ def test_open_loop_ff_ignores_the_object_after_t0(neodavid_ff: FingerFlow, rng: 
 def test_open_loop_ff_servoes_the_hand_back_onto_its_plan(neodavid_ff: FingerFlow, rng: np.random.Generator) -> None:
     """A hand that stalls (the arm saturated, the track lost) catches up with the planned
     trajectory: the pose servo, not a replay of twists, which would keep the offset."""
-    from fingerflow.controllers.baselines import log_so3
+    import pinocchio as pin
 
     start = np.array([0.25, 0.1, 0.2])
     plan = OpenLoopFF(neodavid_ff, start, random_rotation(rng), duration=3.0)
@@ -68,9 +68,4 @@ def test_open_loop_ff_servoes_the_hand_back_onto_its_plan(neodavid_ff: FingerFlo
         pose[:3, 3] += pose[:3, :3] @ twist[:3] * dt
         pose[:3, :3] = pose[:3, :3] @ exp_so3(twist[3:] * dt)
     assert np.linalg.norm(pose[:3, 3] - plan.final_hand_position) < 1e-3
-    assert np.linalg.norm(log_so3(pose[:3, :3].T @ plan.final_hand_rotation)) < 1e-3
-    for _ in range(20):  # log_so3 inverts exp_so3, half a turn included
-        w = rng.normal(size=3)
-        w *= rng.uniform(0, np.pi) / np.linalg.norm(w)
-        assert np.allclose(log_so3(exp_so3(w)), w, atol=1e-8)
-    assert np.allclose(log_so3(exp_so3(np.array([0.0, np.pi, 0.0]))), [0.0, np.pi, 0.0], atol=1e-6)
+    assert np.linalg.norm(pin.log3(pose[:3, :3].T @ plan.final_hand_rotation)) < 1e-3

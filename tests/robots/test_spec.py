@@ -44,6 +44,9 @@ def _robot_yaml(tmp_path: Path, **changes: object) -> Path:
     data.update(changes)
     data["urdf"] = str(ROBOTS_DIR / "neodavid" / "neodavid.urdf") if "urdf" not in changes else changes["urdf"]
     data["finger_flow"] = str(ROBOTS_DIR / "neodavid" / "finger_flow.yaml")
+    data["sequence"] = (
+        str(ROBOTS_DIR / "neodavid" / "sequence.yaml") if "sequence" not in changes else changes["sequence"]
+    )
     path = tmp_path / "robot.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
@@ -67,5 +70,7 @@ def test_bad_fields_are_named(tmp_path: Path) -> None:
     plant = dict(spec["plant"], timestep=0.1)
     with pytest.raises(ConfigError, match=r"robot.plant.timestep: must be <= 0.01, got 0.1"):
         load_spec(_robot_yaml(tmp_path, plant=plant))
+    with pytest.raises(ConfigError, match=r"robot.sequence: must name the robot's grasp-sequence file, got 'no.yaml'"):
+        load_spec(_robot_yaml(tmp_path, sequence="no.yaml"))
     with pytest.raises(ConfigError, match=r"robot.colour: unknown field"):
         load_spec(_robot_yaml(tmp_path, colour="red"))

@@ -171,3 +171,17 @@ def test_starts_are_drawn_in_the_requested_region(region: str, tmp_path: Path) -
     assert in_cone.all() if region == "cone" else not in_cone.any()
     assert all(start_region_test(scenario)(x) for x in xs)
     assert not start_region_test(scenario)(np.array([0.0, 0.3, 0.0]))  # beside the little finger
+
+
+@pytest.mark.parametrize("robot", ["neodavid", "allegro_xarm7"])
+@pytest.mark.parametrize("kind", KINDS)
+def test_every_shipped_scenario_runs_with_every_shipped_robot(kind: str, robot: str, tmp_path: Path) -> None:
+    """`robot: NAME` in any shipped scenario runs: the grasp sequence's postures and the
+    confirmation's joint count come from the robot's own sequence.yaml."""
+    data = {**load_mapping(SHIPPED[kind]), "robot": robot, "duration": 0.3}
+    scenario = scenario_from_dict(data, tmp_path, kind)
+    n_arm = len(scenario.robot.arm_active)
+    assert len(scenario.sequence.pour_posture) == len(scenario.sequence.posture_gain) == n_arm
+    assert scenario.sequence.joints_min == (6 if robot == "neodavid" else 5)
+    row = run_trial(scenario, 0)
+    assert row["outcome"] in OUTCOMES and row["simulated_s"] == pytest.approx(0.3, abs=0.002)

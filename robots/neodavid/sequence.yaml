@@ -1,0 +1,6 @@
+# neoDavid's grasp sequence (Table D.10), over controllers/sequence.yaml: its 5 active arm
+# joints' pouring and placing postures and gain, and the confirmation's joint count.
+joints_min: 6                              # n_c of its 20 finger joints
+pour_posture_deg: [25, 40, -10, 70, -60]   # q_{a,p}
+place_posture_deg: [25, 40, -10, 70, 40]   # q_{a,e}
+posture_gain: [1, 1, 1, 1, 1]              # A_c = I_5 [1/s]

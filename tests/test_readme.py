@@ -1,0 +1,25 @@
+"""The README's code that a user copies runs as written (issue 18: embedding)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def _block_after(heading: str) -> str:
+    text = README.read_text()
+    found = re.search(re.escape(heading) + r".*?```python\n(.*?)```", text, re.DOTALL)
+    assert found, f"no python block after {heading!r} in the README"
+    return found.group(1)
+
+
+def test_the_embedding_loop_grasps_without_mujoco() -> None:
+    namespace: dict[str, object] = {}
+    exec(compile(_block_after("### A whole loop in your stack"), "README.md", "exec"), namespace)
+    x, ff, out = namespace["x"], namespace["ff"], namespace["out"]
+    assert np.linalg.norm(np.asarray(x) - ff.attractor) < 1e-3  # type: ignore[attr-defined]
+    assert out.closing > 0.99  # type: ignore[attr-defined]
