@@ -151,3 +151,16 @@ def test_an_unknown_study_or_scenario_is_named(tmp_path: Path) -> None:
         run_study("table9", tmp_path)
     with pytest.raises(ConfigError, match=r"scenario: no such scenario 'moon'"):
         load_study(_write(tmp_path, {"scenario": "moon", "trials": 2, "cells": {"a": {}}}))
+
+
+def test_the_ladder_runs_its_rungs_on_the_same_starts(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    figures = _study("ladder", tmp_path, 1, capsys, "--workers", "2")
+    rungs = ["shipped", "perfect_perception", "exact_arm", "floating_hand", "floating_still_object"]
+    assert [name for name in rungs if name in figures] == rungs
+    starts = {name: ResultsFile(tmp_path / name / "results.jsonl").rows()[0]["start_x"] for name in rungs}
+    assert all(start == starts["shipped"] for start in starts.values())
+    for before, name in zip(rungs, rungs[1:], strict=False):
+        paired = figures[name]["vs_previous"]
+        assert paired["cell"] == before and paired["pairs"] == 1 and 0.0 < paired["grasped"]["p"] <= 1.0
+        assert 0 <= figures[name]["grasped"] <= 1
+    assert "McNemar p vs the cell above" in (tmp_path / "study.md").read_text()
