@@ -12,10 +12,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fingerflow._checks import FloatArray
+from fingerflow._yaml import ConfigError, Fields, load_mapping
 
 if TYPE_CHECKING:
     from fingerflow.robots.spec import RobotSpec
-from fingerflow._yaml import ConfigError, Fields, load_mapping
 
 HERE = Path(__file__).resolve().parent
 
