@@ -3,6 +3,7 @@ cluster on loopback gives the same rows as the local pool; bad study files are n
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -159,7 +160,7 @@ def test_the_ladder_runs_its_rungs_on_the_same_starts(tmp_path: Path, capsys: py
     assert [name for name in rungs if name in figures] == rungs
     starts = {name: ResultsFile(tmp_path / name / "results.jsonl").rows()[0]["start_x"] for name in rungs}
     assert all(start == starts["shipped"] for start in starts.values())
-    for before, name in zip(rungs, rungs[1:], strict=False):
+    for before, name in itertools.pairwise(rungs):
         paired = figures[name]["vs_previous"]
         assert paired["cell"] == before and paired["pairs"] == 1 and 0.0 < paired["grasped"]["p"] <= 1.0
         assert 0 <= figures[name]["grasped"] <= 1
