@@ -124,6 +124,40 @@ def cmd_closing(args: argparse.Namespace) -> dict[str, Any]:
     return out
 
 
+def cmd_cage(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.cage import cage_fit, choose_desired_rotation
+    from fingerflow.orientation import rotation_vector
+
+    if not args.object_height > 0.0:
+        raise SystemExit(f"fingerflow cage: --object-height must be > 0 [m], got {args.object_height}")
+    ff = _controller(args)
+    half_length = max(args.object_height / 2.0 - ff.params.object_radius, 0.0)
+    own = cage_fit(ff, ff.params.desired_rotation, half_length)
+    out: dict[str, Any] = {"half_length_m": half_length, "own": cage_figures(own)}
+    if args.choose:
+        rotation, fit = choose_desired_rotation(ff, half_length)
+        vector = rotation_vector(rotation)
+        angle = float(np.linalg.norm(vector))
+        out["chosen"] = {
+            **cage_figures(fit),
+            "desired_rotation": {
+                "axis": (vector / angle).tolist() if angle > 0 else [1.0, 0.0, 0.0],
+                "angle_deg": float(np.degrees(angle)),
+            },
+        }
+    return out
+
+
+def cage_figures(fit: Any) -> dict[str, Any]:
+    """A :class:`~fingerflow.cage.CageFit` as printed figures."""
+    return {
+        "spin_deg": float(fit.spin_deg),
+        "clearance": fit.clearance,
+        "per_stage": list(fit.per_stage),
+        "passed": fit.passed,
+    }
+
+
 def closing_figures(report: Any) -> dict[str, Any]:
     """A :class:`~fingerflow.closing.ClosingReport` as printed figures."""
     return {
@@ -189,6 +223,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--starts", type=int, default=100, help="starts of the verify sweep")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--choose", action="store_true", help="try the paper's Q_f, then larger palm-plane gains")
+
+    p = add(
+        "cage", "the grasp pose's rule: a cylinder held at x* with R_d fits the cage at every closing stage", cmd_cage
+    )
+    p.add_argument("--object-height", type=float, required=True, help="the cylinder's height h [m] (its radius is r_o)")
+    p.add_argument("--choose", action="store_true", help="if R_d fails, the spin about x3 with the largest clearance")
     _plugins(sub, bench)
     return parser
 

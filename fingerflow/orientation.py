@@ -25,6 +25,23 @@ def nearest_rotation(matrix: FloatArray) -> FloatArray:
     return result
 
 
+def rotation_vector(rotation: FloatArray) -> FloatArray:
+    """``log(R)^∨``: the rotation vector (3,) [rad] of a rotation matrix, its unit axis times
+    its angle in ``[0, π]`` (the inverse of Rodrigues' formula, Eq. (12))."""
+    r = np.asarray(rotation, dtype=float)
+    angle = float(np.arccos(np.clip((np.trace(r) - 1.0) / 2.0, -1.0, 1.0)))
+    if angle < 1e-12:
+        return np.zeros(3)
+    if np.pi - angle < 1e-6:  # sin θ ≈ 0: the axis is the column of R + I with the largest norm
+        columns = r + np.eye(3)
+        axis = columns[:, int(np.argmax(np.linalg.norm(columns, axis=0)))]
+        result: FloatArray = axis / np.linalg.norm(axis) * angle
+        return result
+    w = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    result = w / (2.0 * np.sin(angle)) * angle
+    return result
+
+
 def orientation_regulator(object_rotation: FloatArray, desired_rotation: FloatArray, g: FloatArray) -> FloatArray:
     """Hand angular velocity ``ω_r = vee(asym(ᴴR_{o,d} G))`` [rad/s] in ``{H}``, Eq. (20).
 

@@ -234,8 +234,9 @@ class Plant:
         out: FloatArray = result[self.index.dof]
         return out
 
-    def hand_link_touching(self, body: int) -> str | None:
-        """The first hand link (in contact order) touching body ``body`` (an id), or ``None``."""
+    def hand_touch(self, body: int) -> tuple[str, FloatArray] | None:
+        """The first hand link (in contact order) touching body ``body`` (an id) and the
+        contact's point in the world (3,) [m], or ``None``."""
         n = self.data.ncon
         if n == 0:
             return None
@@ -243,7 +244,10 @@ class Plant:
         b = self.model.geom_bodyid[self.data.contact.geom2[:n]]
         other = np.where(a == body, b, np.where(b == body, a, 0))  # 0, the world, is not the hand
         hits = np.flatnonzero(self._is_hand[other])
-        return str(self.model.body(int(other[hits[0]])).name) if hits.size else None
+        if not hits.size:
+            return None
+        point: FloatArray = self.data.contact.pos[hits[0]].copy()
+        return str(self.model.body(int(other[hits[0]])).name), point
 
     def finger_torques(self, touching: str | None = None) -> FloatArray:
         """``τ_ext`` of the finger joints [N m] (grasp confirmation, Sec. 6)."""

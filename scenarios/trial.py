@@ -339,12 +339,15 @@ def run_trial(
         closing = out.closing if out is not None else 0.0
         if phase is Phase.APPROACH:
             closest = min(closest, float(np.linalg.norm(x_true - ff.attractor)))
-        link = plant.hand_link_touching(bottle_id) if phase is Phase.APPROACH else None
-        if link is not None and first_touch is None:
+        touch = plant.hand_touch(bottle_id) if phase is Phase.APPROACH else None
+        link = None if touch is None else touch[0]
+        if touch is not None and first_touch is None:
             seen_x = x if estimate.pose is not None else None
             first_touch = {
                 "time": t,
                 "link": link,
+                # where on the object: the contact in the object's frame (its axis is z) [m]
+                "on_object": np.linalg.solve(truth, np.r_[touch[1], 1.0])[:3].tolist(),
                 "closing": closing,
                 "gamma": float(ff.hull(q_fingers).gamma(x_true[None])[0]),
                 "tracker_error": None if seen_x is None else float(np.linalg.norm(seen_x - x_true)),

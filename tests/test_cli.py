@@ -51,3 +51,12 @@ def test_closing_json(capsys: pytest.CaptureFixture[str]) -> None:
 def test_reach_with_fingers_following_exactly(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["reach", "--trials", "1", "--duration", "1", "--finger-lag", "0", "--json"]) == 0
     assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["trials"] == 1
+
+
+def test_cage_json(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["cage", "--object-height", "0.2", "--choose", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert not figures["own"]["passed"] and figures["chosen"]["passed"]
+    assert figures["chosen"]["clearance"] >= 1.0 and len(figures["own"]["per_stage"]) == 5
+    with pytest.raises(SystemExit, match="--object-height must be > 0"):
+        main(["cage", "--object-height", "0"])

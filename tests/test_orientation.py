@@ -3,7 +3,13 @@ from __future__ import annotations
 import numpy as np
 
 from fingerflow.kinematic import exp_so3, random_rotation
-from fingerflow.orientation import co_stiffness, nearest_desired_rotation, nearest_rotation, orientation_regulator
+from fingerflow.orientation import (
+    co_stiffness,
+    nearest_desired_rotation,
+    nearest_rotation,
+    orientation_regulator,
+    rotation_vector,
+)
 from fingerflow.params import axis_angle
 
 
@@ -90,3 +96,13 @@ def test_the_axis_regulator_never_turns_about_the_object_axis(rng: np.random.Gen
         axis = (hand.T @ world)[:, 2]
         desired_axis = ff.params.desired_rotation[:, 2]
         assert axis @ desired_axis > 1 - 1e-6 or (current[:, 2] @ desired_axis) < -1 + 1e-2
+
+
+def test_rotation_vector_inverts_rodrigues(rng: np.random.Generator) -> None:
+    for angle in (0.0, 1e-9, 0.3, 2.0, np.pi - 1e-8, np.pi):
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        rotation = exp_so3(axis * angle)
+        back = exp_so3(rotation_vector(rotation))
+        assert np.allclose(back, rotation, atol=1e-7)
+        assert np.isclose(np.linalg.norm(rotation_vector(rotation)), angle, atol=1e-7)

@@ -43,9 +43,9 @@ def test_a_floating_hand_drags_an_object_by_friction(neodavid: RobotSpec) -> Non
     bottle_id = plant.model.body("bottle").id
     for _ in range(4000):  # down along x3 until the hand touches, then press for 0.3 s
         plant.step_hand(np.array([0.0, 0.0, 0.05, 0.0, 0.0, 0.0]), cage, steps=1)
-        if plant.hand_link_touching(bottle_id) is not None:
+        if plant.hand_touch(bottle_id) is not None:
             break
-    assert plant.hand_link_touching(bottle_id) is not None
+    assert plant.hand_touch(bottle_id) is not None
     plant.step_hand(np.array([0.0, 0.0, 0.05, 0.0, 0.0, 0.0]), cage, steps=300)
     start = plant.body_pose("bottle")[:3, 3].copy()
     # along the world's +y: {H}'s y is the world's -y

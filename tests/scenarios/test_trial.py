@@ -79,6 +79,11 @@ def test_a_cylinder_at_rest_at_the_attractor_is_grasped_held_and_poured(tmp_path
         row = run_trial(scenario, trial)
         assert row["outcome"] == "success" and row["grasped"] and row["held"], row
         assert 1.0 < row["time_to_grasp"] < 2.0 and row["distance_at_confirmation"] < 0.01
+        # the first touch is reported where it is on the object: on its surface, in its frame
+        x, y, z = row["first_touch"]["on_object"]
+        b = scenario.bottle
+        assert abs(z) <= b.height / 2 + 0.002 and np.hypot(x, y) <= b.radius + 0.002
+        assert np.hypot(x, y) >= b.radius - 0.002 or abs(z) >= b.height / 2 - b.radius - 0.002
 
 
 def test_every_rung_of_the_ladder_starts_from_the_same_hand_pose(tmp_path: Path) -> None:
