@@ -54,6 +54,7 @@ def _robot_spec(robot: RobotSpec) -> mujoco.MjSpec:
 
 
 FREE_JOINT = "hand_free"
+FLOATING_MASS_SCALE = 1e4  # the floating palm's mass and inertia, times the URDF's
 
 
 def _float_hand(spec: mujoco.MjSpec, robot: RobotSpec) -> None:
@@ -66,6 +67,15 @@ def _float_hand(spec: mujoco.MjSpec, robot: RobotSpec) -> None:
     for element in [hand, *hand.find_all(mujoco.mjtObj.mjOBJ_BODY), *hand.find_all(mujoco.mjtObj.mjOBJ_JOINT)]:
         element.name = element.name.removeprefix(prefix)  # the only copy keeps the URDF's names
     hand.add_freejoint(name=FREE_JOINT)
+    # The pose and velocity are imposed every timestep, but within a timestep the solver moves
+    # the palm like any free body: an object held by friction would pull a light palm down
+    # with it (and slip out at about m_o g dt / m_hand per step: 6 mm/s for a 0.4 kg bottle in
+    # neoDavid's 0.66 kg hand; a bottle in a side grasp slid 4 cm in a 10 cm lift). A palm
+    # 10^4 times heavier (gravity is compensated for every robot body, below) makes the
+    # imposed motion exact within a timestep too.
+    hand.mass *= FLOATING_MASS_SCALE
+    hand.inertia = [v * FLOATING_MASS_SCALE for v in hand.inertia]
+    hand.fullinertia = [v * FLOATING_MASS_SCALE for v in hand.fullinertia]  # a URDF's inertia
 
 
 def _hand_body_names(spec: mujoco.MjSpec, robot: RobotSpec) -> set[str]:

@@ -54,6 +54,38 @@ def test_a_floating_hand_drags_an_object_by_friction(neodavid: RobotSpec) -> Non
     assert moved[1] > 0.03, moved
 
 
+def test_a_floating_hand_lifts_a_bottle_in_a_side_grasp_without_slip(neodavid: RobotSpec) -> None:
+    """Regression: within a timestep the solver moved the light palm like any free body, so a
+    bottle held by friction pulled it down and slid out (4 cm in a 10 cm lift). An upright
+    roly-poly at x* with the paper's R_d (the palm vertical), the fingers closed to the power
+    grasp, lifted 10 cm and carried 30 cm, stays within 1 cm of where it was closed."""
+    spec = neodavid.with_plant(mount="floating")
+    ff = spec.finger_flow
+    bottle = Bottle(position=(0.4, -0.2, 1.0001), radius=0.03, height=0.2, mass=0.4, com_offset=-0.085, round_base=True)
+    plant = Plant(spec, Scene(table=Table(position=(0.4, -0.2), height=0.9, radius=0.4), bottle=bottle))
+    rotation = ff.desired_rotation.T  # the upright bottle at ᴴR_d in {H}
+    hand = np.eye(4)
+    hand[:3, :3] = rotation
+    # the roly-poly scenario's x* (0, 0, 3 cm): the 6 cm bottle rests on the palm
+    hand[:3, 3] = np.array(bottle.position) - rotation @ np.array([0.0, 0.0, 0.03])
+    q = spec.home()
+    q[len(spec.arm_joints) :] = ff.hand_cage
+    plant.reset(q, hand_pose=hand)
+
+    def in_hand() -> np.ndarray:
+        h = plant.frame_pose("hand")
+        return h[:3, :3].T @ (plant.body_pose("bottle")[:3, 3] - h[:3, 3])
+
+    for k in range(150):  # close over 0.5 s, hold 1 s
+        fingers = ff.hand_cage + min(1.0, k / 50) * (ff.power_grasp - ff.hand_cage)
+        plant.step_hand(np.zeros(6), fingers, steps=10)
+    closed = in_hand()
+    for world in ([0.0, 0.0, 0.1], [-0.3, 0.0, 0.0]):  # up 10 cm, then 30 cm sideways
+        v = rotation.T @ np.array(world)
+        plant.step_hand(np.r_[v, 0.0, 0.0, 0.0], ff.power_grasp, steps=1000)
+    assert np.linalg.norm(in_hand() - closed) < 0.01, (closed, in_hand())
+
+
 def test_an_exact_arm_follows_its_velocity_within_the_limits(spec: RobotSpec) -> None:
     plant = Plant(spec.with_plant(arm_tracking="exact"))
     plant.reset(spec.home())
