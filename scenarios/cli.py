@@ -14,14 +14,18 @@ from fingerflow.cli import add_command
 STUDY_NAMES = tuple(sorted(p.stem for p in (Path(__file__).resolve().parent / "studies").glob("*.yaml")))
 
 
-def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
-    from fingerflow.scenarios.run import run_scenario
+def _scenario(name: str) -> Any:
+    """A scenario from a YAML path, or a shipped one by name."""
     from fingerflow.scenarios.spec import SHIPPED, load_scenario
 
-    path = Path(args.scenario)
-    if not path.exists() and args.scenario in SHIPPED:
-        path = SHIPPED[args.scenario]
-    scenario = load_scenario(path).with_trials(
+    path = Path(name)
+    return load_scenario(SHIPPED[name] if not path.exists() and name in SHIPPED else path)
+
+
+def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.scenarios.run import run_scenario
+
+    scenario = _scenario(args.scenario).with_trials(
         trials=args.trials, seed=args.seed, output=Path(args.out) if args.out else None
     )
     if args.trials is not None and args.trials < 1:
@@ -47,6 +51,27 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
         summary["viz_frames"] = observer.frames
         summary["viz_wall_share"] = observer.spent_total / max(observer.wall_total, 1e-9)
     return summary
+
+
+def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.robots.grip import GRAVITY_DIRECTIONS, grip_check
+
+    scenario = _scenario(args.scenario)
+    if scenario.bottle is None:
+        raise SystemExit(f"fingerflow grip: scenario {args.scenario!r} has no object")
+    out: dict[str, Any] = {"robot": scenario.robot.name, "scenario": scenario.name}
+    for gravity in GRAVITY_DIRECTIONS:
+        report = grip_check(scenario.robot, scenario.bottle, scenario.controller.finger_flow, gravity)
+        out[gravity] = {
+            "held": report.held,
+            "closing_shift_m": report.closing_shift_m,
+            "carry_shift_m": report.carry_shift_m,
+            "final_distance_m": report.final_distance_m,
+            "fingers_touching": sorted(report.forces),
+            "total_normal_force_n": sum(report.forces.values()),
+        }
+    out["held"] = sum(out[g]["held"] for g in GRAVITY_DIRECTIONS)
+    return out
 
 
 def _engine(args: argparse.Namespace, command: str) -> Any:
@@ -91,6 +116,14 @@ def register(sub: Any, bench: Any) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.add_argument("--viz", action="store_true", help="stream the trials to a live meshcat viewer (prints its URL)")
     p.add_argument("--viz-rate", type=float, default=30.0, help="live frames per simulated second at most")
+    p = add_command(
+        sub,
+        "grip",
+        "the grip alone: the power grasp on the scenario's object held at x* and R_d, released, lifted, carried",
+        cmd_grip,
+        params=False,
+    )
+    p.add_argument("scenario", help="a scenario YAML, or a shipped one by name (its robot, object, Finger Flow)")
     p = add_command(
         sub, "study", "run a study of the paper (Tables 2-4): its cells on the same starts", cmd_study, params=False
     )

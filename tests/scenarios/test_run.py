@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
 import yaml
 from fingerflow.scenarios.results import ResultsFile
 from fingerflow.scenarios.run import run_scenario
@@ -122,3 +123,10 @@ def test_an_object_out_of_reach_fails_before_any_trial(tmp_path: Path, capsys) -
     assert main(["run", str(path)]) == 2
     assert "found no start within the arm's reach" in capsys.readouterr().err
     assert not (tmp_path / "far" / "results.jsonl").exists() or not (tmp_path / "far" / "results.jsonl").read_text()
+
+
+def test_grip_command_reports_every_gravity_direction(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["grip", "roly_poly", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert figures["robot"] == "neodavid" and 0 <= figures["held"] <= 4
+    assert all(figures[g]["total_normal_force_n"] > 0 for g in ("axial", "out_of_palm", "into_palm", "across"))
