@@ -33,12 +33,19 @@ class PBVS:
         self._gain = np.array([p.a1, p.a1, p.a3])
         self._target = np.array([0.0, 0.0, p.attractor_height])
 
-    def step(self, object_position: FloatArray, object_rotation: FloatArray, q_fingers: FloatArray) -> StepResult:
+    def step(
+        self,
+        object_position: FloatArray,
+        object_rotation: FloatArray,
+        q_fingers: FloatArray,
+        object_twist: FloatArray | None = None,
+    ) -> StepResult:
+        """As :meth:`FingerFlow.step`, with ``f = -A (x - x*)`` for the flow."""
         x = as_array("object_position", object_position, (3,))
         rotation = nearest_rotation(as_array("object_rotation", object_rotation, (3, 3)))
         as_array("q_fingers", q_fingers, (self.ff.params.hull.n_finger_joints,))
         flow = -self._gain * (x - self._target)
-        twist, saturated, epsilon, targets = self.ff.references(x, rotation, flow)
+        twist, saturated, epsilon, targets = self.ff.references(x, rotation, flow, object_twist)
         twist.flags.writeable = False
         targets.flags.writeable = False
         flow.flags.writeable = False

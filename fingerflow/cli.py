@@ -109,12 +109,15 @@ def cmd_closing(args: argparse.Namespace) -> dict[str, Any]:
 
     if args.starts < 1:
         raise SystemExit(f"fingerflow closing: --starts must be >= 1, got {args.starts}")
+    if args.object_height < 0.0:
+        raise SystemExit(f"fingerflow closing: --object-height must be >= 0 [m], got {args.object_height}")
     ff = _controller(args)
+    half_length = max(args.object_height / 2.0 - ff.params.object_radius, 0.0)
     starts = closing_starts(ff, args.starts, args.seed)
     if not args.choose:
-        return closing_figures(closing_check(ff, starts, args.seed))
+        return closing_figures(closing_check(ff, starts, args.seed, half_length=half_length))
     try:
-        gain, reports = choose_finger_gain(ff, starts, args.seed)
+        gain, reports = choose_finger_gain(ff, starts, args.seed, half_length=half_length)
     except ValueError as error:
         raise SystemExit(f"fingerflow closing: {error}") from error
     out: dict[str, Any] = {"chosen_finger_gain": [float(g) for g in gain]}
@@ -223,6 +226,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--starts", type=int, default=100, help="starts of the verify sweep")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--choose", action="store_true", help="try the paper's Q_f, then larger palm-plane gains")
+    p.add_argument(
+        "--object-height", type=float, default=0.0, help="a cylinder's height h [m]: check its axis, not its centre"
+    )
 
     p = add(
         "cage", "the grasp pose's rule: a cylinder held at x* with R_d fits the cage at every closing stage", cmd_cage

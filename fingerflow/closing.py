@@ -11,6 +11,11 @@ the object stands still, the fingers follow ``q_{f,r}(ε)``), from every start o
 * until it is caged (within ``r_o`` of ``x*``), the hull posed at the closing fingers never
   reaches its centre (``Γ ≥ 1``): the fingers never close over the object's path.
 
+A long object (``half_length > 0``, a cylinder of height ``h`` has ``h/2 - r_o``) is taken as
+the capsule of :mod:`fingerflow.cage`: the hull must reach no point of its axis, not only the
+centre. Table D.9's ``Q_f`` on neoDavid with the 20 cm roly-poly fails this along the palm
+normal too: the thumb and index tips pinch the bottle 4 cm above ``x*`` (``ε ≈ 0.66``).
+
 :func:`choose_finger_gain` applies the rule: the controller's own ``Q_f`` (the paper's) if it
 passes, else the smallest palm-plane gain ``diag(k q_1, k q_1, q_3)``, ``k = 2, 4, 8, ...``,
 that does. The palm-plane gains are taken equal because the hull is a surface of revolution
@@ -64,6 +69,7 @@ def closing_check(
     dt: float = 1e-3,
     finger_time_constant: float = 0.05,
     tolerance: float = 0.01,
+    half_length: float = 0.0,
 ) -> ClosingReport:
     """Run the rule's check from every row of ``starts`` (object centres in ``{H}`` [m], each
     with a random orientation from ``seed``); fingers follow ``q_{f,r}`` with the given lag [s]
@@ -82,6 +88,7 @@ def closing_check(
             dt=dt,
             close_fingers=True,
             finger_time_constant=finger_time_constant,
+            half_length=half_length,
         )
         reached += int(out.position_error_m <= tolerance)
         entered += int(out.min_gamma_uncaged < 1.0)
@@ -98,19 +105,24 @@ def closing_check(
     )
 
 
-def finger_gain_candidates(paper: FloatArray, largest: float = 64.0) -> list[FloatArray]:
+def finger_gain_candidates(paper: FloatArray, largest: float = 64.0, axial: float = 8.0) -> list[FloatArray]:
     """The gains :func:`choose_finger_gain` tries, in order: ``paper``, then
-    ``diag(k q_1, k q_1, q_3)`` for ``k = 2, 4, ...`` up to ``largest``."""
+    ``diag(k q_1, k q_1, m q_3)`` for ``m = 1, 2, ...`` up to ``axial`` and, for each ``m``,
+    ``k = 2, 4, ...`` up to ``largest`` (the palm plane first: the paper's ``q_3`` is kept
+    unless no palm-plane gain passes)."""
     out = [np.asarray(paper, dtype=np.float64)]
-    k = 2.0
-    while k <= largest:
-        out.append(np.array([k * paper[0], k * paper[0], paper[2]]))
-        k *= 2.0
+    m = 1.0
+    while m <= axial:
+        k = 2.0
+        while k <= largest:
+            out.append(np.array([k * paper[0], k * paper[0], m * paper[2]]))
+            k *= 2.0
+        m *= 2.0
     return out
 
 
 def choose_finger_gain(
-    ff: FingerFlow, starts: FloatArray, seed: int = 0, finger_time_constant: float = 0.05
+    ff: FingerFlow, starts: FloatArray, seed: int = 0, finger_time_constant: float = 0.05, half_length: float = 0.0
 ) -> tuple[FloatArray, list[ClosingReport]]:
     """The first of :func:`finger_gain_candidates` (from the controller's own ``Q_f``) that
     passes :func:`closing_check` from ``starts``, with the report of every gain tried. Raises
@@ -118,7 +130,11 @@ def choose_finger_gain(
     reports = []
     for gain in finger_gain_candidates(ff.params.finger_gain):
         report = closing_check(
-            FingerFlow(replace(ff.params, finger_gain=gain)), starts, seed, finger_time_constant=finger_time_constant
+            FingerFlow(replace(ff.params, finger_gain=gain)),
+            starts,
+            seed,
+            finger_time_constant=finger_time_constant,
+            half_length=half_length,
         )
         reports.append(report)
         if report.passed:

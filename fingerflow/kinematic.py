@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fingerflow._checks import FloatArray
+from fingerflow.cage import axis_points
 from fingerflow.controller import FingerFlow
 from fingerflow.flow import Region
 
@@ -52,6 +53,7 @@ def reach(
     close_fingers: bool = False,
     finger_time_constant: float = 0.05,
     caged_distance: float | None = None,
+    half_length: float = 0.0,
 ) -> ReachOutcome:
     """Run the loop from an object pose given in the initial hand frame ``{H}`` (the world).
 
@@ -59,6 +61,11 @@ def reach(
         close_fingers: fingers track ``finger_targets`` (lag ``finger_time_constant`` [s];
             ``0``: exactly) instead of holding the hand cage.
         caged_distance: [m] how close to ``x*`` the object counts as caged (default ``r_o``).
+        half_length: [m] the object as the capsule of radius ``r_o`` about the segment of
+            half-length ``half_length`` along its axis (``z``) through its centre
+            (:mod:`fingerflow.cage`); ``min_gamma_uncaged`` then also takes, every 5 ms, the
+            ``Γ`` of the closing fingers' hull at the segment's points that the hand cage's
+            hull leaves clear: what the closing, not the open hand, runs into.
     """
     if finger_time_constant < 0.0 or not np.isfinite(finger_time_constant):
         raise ValueError(f"finger_time_constant must be a finite number >= 0, got {finger_time_constant!r}")
@@ -73,12 +80,20 @@ def reach(
     q = p.hand_cage.copy()
     region = Region.CONE
     steps = round(duration / dt)
-    for _ in range(steps):
+    every = max(1, round(0.005 / dt))
+    cage = ff.hull(p.hand_cage)
+    for step in range(steps):
         x = hand_r.T @ (obj_p - hand_p)
         out = ff.step(x, hand_r.T @ obj_r, q)
         region = out.region
         if float(np.linalg.norm(x - ff.attractor)) > caged:
             min_gamma = min(min_gamma, out.gamma)
+            if half_length > 0.0 and step % every == 0:
+                axis = hand_r.T @ obj_r[:, 2]
+                points = axis_points(x, axis, half_length, p.object_radius / 4.0)
+                clear = cage.gamma(points) >= 1.0  # what the open hand leaves clear
+                if clear.any():
+                    min_gamma = min(min_gamma, float(ff.hull(q).gamma(points[clear]).min()))
         v, w = out.hand_twist[:3], out.hand_twist[3:]
         hand_p = hand_p + hand_r @ v * dt
         hand_r = hand_r @ exp_so3(w * dt)

@@ -12,6 +12,7 @@
       rate_hz: 1000
       ik: {solver: daqp}        # any field of controllers/ik.yaml
       finger_flow: {}           # any Finger Flow field over the robot's (the paper's by default)
+      object_velocity: false    # true: feed the tracked object's velocity forward (χ_o of Eq. (21))
     object: {radius: 0.025, height: 0.3, mass: 0.5, friction: 0.8, com_offset: 0.0, round_base: false}
                                 # hand_friction: against the hand's pads (default: the pads')
     tracker: {rate_hz: 30}      # any field of the tracker model
@@ -92,10 +93,15 @@ OBJECT_DEFAULTS: dict[str, dict[str, float]] = {
 
 @dataclass(frozen=True)
 class ControllerSpec:
+    """``object_velocity``: add the object's linear velocity, from the tracker's last two
+    measurements, to the hand twist (``χ_o`` of Eq. (21), its translational part); the paper
+    takes ``χ_o = 0`` because differencing a 30 Hz pose is too noisy (Sec. 4.3.2)."""
+
     kind: str
     rate_hz: float
     ik: IKParams
     finger_flow: FingerFlowParams
+    object_velocity: bool = False
 
 
 @dataclass(frozen=True)
@@ -208,6 +214,7 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
         rate_hz=c.number("rate_hz", 1000.0, minimum=1.0, maximum=10000.0),
         ik=ik,
         finger_flow=finger_flow,
+        object_velocity=c.flag("object_velocity", False),
     )
     c.done()
     plant_rate = 1.0 / robot.plant.timestep

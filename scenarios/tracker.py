@@ -64,11 +64,14 @@ class TrackerParams:
 @dataclass(frozen=True)
 class Estimate:
     """What the controller gets: ``pose`` (4×4, object in ``{C}``) or ``None`` if the track is
-    lost; ``age`` [s] since that measurement was taken; ``status`` fresh | held | lost."""
+    lost; ``age`` [s] since that measurement was taken; ``status`` fresh | held | lost;
+    ``velocity`` (3,) [m/s], the object's linear velocity in ``{C}`` from the last two
+    measurements (``None`` before the second), as noisy as their difference."""
 
     pose: FloatArray | None
     age: float
     status: str
+    velocity: FloatArray | None = None
 
 
 @dataclass
@@ -104,6 +107,7 @@ class Tracker:
         self._next_sample = 0.0
         self._pending: deque[tuple[float, FloatArray]] = deque()  # (taken at, pose)
         self._latest: tuple[float, FloatArray] | None = None
+        self._previous: tuple[float, FloatArray] | None = None  # the measurement before it
         self._was_usable = False
 
     def observe(self, t: float, true_pose_in_camera: FloatArray) -> None:
@@ -111,7 +115,7 @@ class Tracker:
         p = self.params
         if p.perfect:
             self.counts.samples += 1
-            self._latest = (t, np.array(true_pose_in_camera, dtype=np.float64))
+            self._deliver((t, np.array(true_pose_in_camera, dtype=np.float64)))
             return
         while t + 1e-12 >= self._next_sample:
             taken = t  # the pose seen is the one at this tick
@@ -128,7 +132,10 @@ class Tracker:
             pose[:3, :3] = _random_rotation(self.rng, math.radians(p.orientation_noise_deg)) @ pose[:3, :3]
             self._pending.append((taken, pose))
         while self._pending and self._pending[0][0] + p.latency <= t + 1e-12:
-            self._latest = self._pending.popleft()
+            self._deliver(self._pending.popleft())
+
+    def _deliver(self, measurement: tuple[float, FloatArray]) -> None:
+        self._previous, self._latest = self._latest, measurement
 
     def estimate(self, t: float) -> Estimate:
         """The newest delivered measurement at ``t`` [s], or a lost track."""
@@ -146,4 +153,8 @@ class Tracker:
             return Estimate(None, age, "lost")
         self._was_usable = True
         status = "fresh" if age <= self.params.latency + self._period else "held"
-        return Estimate(pose, age, status)
+        velocity = None
+        if self._previous is not None and self._latest is not None and self._latest[0] > self._previous[0]:
+            (t0, p0), (t1, p1) = self._previous, self._latest
+            velocity = (p1[:3, 3] - p0[:3, 3]) / (t1 - t0)
+        return Estimate(pose, age, status, velocity)

@@ -332,7 +332,10 @@ def run_trial(
             if isinstance(controller, OpenLoopFF):
                 out = controller.step(t - t_plan, np.asarray(np.linalg.solve(hand_at_plan, hand), dtype=np.float64))
             else:
-                out = controller.step(x, rotation, q_fingers)
+                twist = None
+                if scenario.controller.object_velocity and estimate.velocity is not None:
+                    twist = np.r_[hand[:3, :3].T @ (camera[:3, :3] @ estimate.velocity), 0.0, 0.0, 0.0]
+                out = controller.step(x, rotation, q_fingers, twist)
             fingers = np.asarray(out.finger_targets)
         torques = plant.finger_torques(torque_body)
         phase = carrier.command(t, None if out is None else out.hand_twist, x, fingers, torques)

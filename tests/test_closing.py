@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from fingerflow.robots.spec import load_spec
 
+from fingerflow.cage import spun
 from fingerflow.closing import closing_check, closing_starts, finger_gain_candidates
 from fingerflow.controller import FingerFlow
 from fingerflow.kinematic import reach
@@ -34,12 +35,13 @@ def test_the_rules_gain_passes_where_table_d9s_does_not(neodavid_ff: FingerFlow)
 
 
 def test_the_candidates_start_at_the_papers_gain() -> None:
-    gains = finger_gain_candidates(np.array([80.0, 1.0, 260.0]), largest=8.0)
+    gains = finger_gain_candidates(np.array([80.0, 1.0, 260.0]), largest=4.0, axial=2.0)
     assert [g.tolist() for g in gains] == [
         [80.0, 1.0, 260.0],
         [160.0, 160.0, 260.0],
         [320.0, 320.0, 260.0],
-        [640.0, 640.0, 260.0],
+        [160.0, 160.0, 520.0],
+        [320.0, 320.0, 520.0],
     ]
 
 
@@ -49,3 +51,27 @@ def test_fingers_that_follow_exactly_and_a_bad_lag(neodavid_ff: FingerFlow) -> N
     assert out.position_error_m < 0.01 and out.finger_error_rad < 1e-6
     with pytest.raises(ValueError, match="finger_time_constant"):
         reach(neodavid_ff, start, np.eye(3), finger_time_constant=-1.0)
+
+
+def test_a_long_objects_axis_is_checked_and_the_rules_gain_for_it_passes() -> None:
+    """The 20 cm roly-poly (r_o 3 cm, x* 3 cm) held at the grasp pose's R_d: Table D.9's Q_f
+    closes the thumb and index tips on its body; the gain `fingerflow closing --choose
+    --object-height 0.2` picked on seed 0, diag(5120, 5120, 260), passes on another seed."""
+    base = load_spec("neodavid").finger_flow
+    params = replace(
+        base,
+        object_radius=0.03,
+        flow=replace(base.flow, attractor_height=0.03),
+        desired_rotation=spun(base.desired_rotation, 40.0),
+    )
+    ff = FingerFlow(params)
+    starts = closing_starts(ff, 6, SEED)
+    half = 0.2 / 2 - 0.03
+    chosen = closing_check(
+        FingerFlow(replace(params, finger_gain=np.array([5120.0, 5120.0, 260.0]))), starts, SEED, half_length=half
+    )
+    assert chosen.passed, chosen
+    paper = closing_check(ff, starts, SEED, half_length=half)
+    assert not paper.passed and paper.entered > 0, paper
+    # the centre alone misses what the axis shows
+    assert closing_check(ff, starts, SEED).entered <= paper.entered

@@ -17,6 +17,16 @@ power_grasp:
 # `fingerflow closing --choose --params FILE-WITH-THE-PAPER'S-Q_f`, is [1280.0, 1280.0, 260.0]
 # (robots/neodavid/README.md); it becomes the default once the closed loop on the arm is
 # measured with it (select it in a scenario: controller.finger_flow.finger_gain).
+# ᴴR_d of Eq. (20) is still Table D.9's R_x(π/2) (the object's axis along -x2), which puts the
+# 20 cm bottle of the simulation study into this model's thumb at every stage of the closing
+# (`fingerflow cage --params robots/neodavid/finger_flow.yaml --object-height 0.2 --choose`:
+# clearance 0.009 < 1; a 30 cm bottle 0.0001). The grasp pose's rule (fingerflow/cage.py: the
+# object held at x* fits the cage while the fingers close) picks R_z(40°) R_x(π/2), clearance
+# 2.39 for both. On the same 100 roly-poly starts: floating hand 18 -> 56 grasped (McNemar
+# p = 5e-9), the arm 15 -> 19 (p = 0.52) (docs/results.md). It becomes the default once the
+# studies of docs/results.md are re-measured with it; select it in a scenario with
+# controller.finger_flow.desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846,
+# 0.32361557711818467], angle_deg: 96.7177134641804}.
 # Where lag or a push puts the object's centre inside the hull, slide along it instead of
 # stopping (the paper's law stops there, Sec. 6.4.3).
 inside: slide

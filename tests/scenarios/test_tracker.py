@@ -98,3 +98,20 @@ def test_a_perfect_tracker_gives_the_true_pose_at_every_tick() -> None:
         assert estimate.pose is not None and estimate.status == "fresh"
         seen.append(estimate.pose[0, 3])
     assert seen == [0.001 * k for k in range(5)]
+
+
+@pytest.mark.parametrize("perfect", [True, False])
+def test_the_velocity_is_the_difference_of_the_last_two_measurements(perfect: bool) -> None:
+    params = TrackerParams(rate_hz=30.0, latency=0.05, position_noise=0.0, orientation_noise_deg=0.0, perfect=perfect)
+    tracker = Tracker(params, np.random.default_rng(0))
+    velocities = []
+    for k in range(500):
+        t = k * 0.001
+        tracker.observe(t, _pose(0.4 * t))  # 0.4 m/s along x
+        estimate = tracker.estimate(t)
+        if estimate.velocity is not None:
+            velocities.append(estimate.velocity)
+    assert velocities and np.allclose(velocities, [0.4, 0.0, 0.0])
+    fresh = Tracker(params, np.random.default_rng(0))
+    fresh.observe(0.0, _pose(0.0))
+    assert fresh.estimate(0.06).velocity is None  # one measurement: no velocity yet
