@@ -190,3 +190,12 @@ def test_every_shipped_scenario_runs_with_every_shipped_robot(kind: str, robot: 
     assert scenario.sequence.joints_min == (6 if robot == "neodavid" else 5)
     row = run_trial(scenario, 0)
     assert row["outcome"] in OUTCOMES and row["simulated_s"] == pytest.approx(0.3, abs=0.002)
+
+
+def test_the_objects_velocity_fed_forward_changes_the_hands_motion(tmp_path: Path) -> None:
+    base = {"kind": "roly_poly", "duration": 0.3, "seed": 5, "tracker": {"perfect": True}}
+    fed = {**base, "controller": {"object_velocity": True}}
+    assert scenario_from_dict(fed, tmp_path).controller.object_velocity
+    assert not scenario_from_dict(base, tmp_path).controller.object_velocity  # the paper's χ_o = 0
+    a, b = run_trial(scenario_from_dict(base, tmp_path), 0), run_trial(scenario_from_dict(fed, tmp_path), 0)
+    assert a["start_x"] == b["start_x"] and a["closest_distance"] != b["closest_distance"]
