@@ -25,6 +25,7 @@ import numpy as np
 
 from fingerflow._checks import FloatArray, as_array
 from fingerflow._yaml import ConfigError
+from fingerflow.extent import extent_flow
 from fingerflow.fingers import finger_targets
 from fingerflow.flow import Region, semi_tangent_flow
 from fingerflow.hull import HandHull
@@ -136,6 +137,12 @@ class FingerFlow:
             rotation = nearest_rotation(rotation)
         x1, x2, x3 = x.tolist()
         flow, region, gamma, eta, angle = point_flow(PointHull(p.hull, q.tolist(), p.object_radius), x1, x2, x3, p.flow)
+        if p.object_extent == "capsule":
+            hull, axis = self.hull(q), rotation[:, 2]
+            corrected, _ = extent_flow(
+                hull, x, axis, p.object_half_length, np.array(flow), p.object_radius, p.flow.barrier
+            )
+            flow = (float(corrected[0]), float(corrected[1]), float(corrected[2]))
         twist, saturated, epsilon, targets = self.references(x, rotation, flow, object_twist)
         return StepResult(
             hand_twist=_frozen(twist),

@@ -16,6 +16,7 @@ from fingerflow.orientation import SYMMETRIES
 from fingerflow.transition import ETA_FORMS
 
 FINGERS = ("thumb", "index", "middle", "ring", "little")
+EXTENTS = ("point", "capsule")
 DEFAULTS = DATA / "finger_flow.yaml"
 
 
@@ -35,6 +36,11 @@ class FingerFlowParams:
         flow: the translational flow (``A``, ``x*``, ``σ_1``, ``Γ_0``, ...).
         hull: the hand hull.
         object_radius: ``r_o`` [m] (Assumption 1), inflates the hull (Eq. (A.13)).
+        object_extent: ``"point"`` (the paper: the object is its centre's circle of radius
+            ``r_o``, Assumption 1) or ``"capsule"`` (ours, after Sec. 7: the capsule of radius
+            ``r_o`` about the axis segment of half-length ``object_half_length``; the flow is
+            corrected where that axis comes near the hull, :mod:`fingerflow.extent`).
+        object_half_length: ``L`` [m] of that segment (a cylinder of height ``h``: ``h/2 - r_o``).
         desired_rotation: ``ᴴR_d``, the object's desired orientation in ``{H}``.
         stiffness: ``K = diag(k_1, k_2, k_3)`` [1/s] of the orientation regulator (Eq. (20)).
             Not in the paper; the default ``20`` makes orientation (rate ``k/2 = 10``) twice
@@ -54,6 +60,8 @@ class FingerFlowParams:
     flow: FlowParams = field(default_factory=FlowParams)
     hull: HullParams = field(default_factory=HullParams.default)
     object_radius: float = 0.025
+    object_extent: str = "point"
+    object_half_length: float = 0.0
     desired_rotation: FloatArray = field(default_factory=lambda: axis_angle(np.array([1.0, 0, 0]), np.pi / 2))
     stiffness: FloatArray = field(default_factory=lambda: np.full(3, 20.0))
     object_symmetry: str = "none"
@@ -124,6 +132,8 @@ class FingerFlowParams:
             flow=flow,
             hull=hull,
             object_radius=f.number("object_radius", minimum=0.0),
+            object_extent=f.text("object_extent", EXTENTS, "point"),
+            object_half_length=f.number("object_half_length", minimum=0.0),
             desired_rotation=desired,
             stiffness=stiffness,
             object_symmetry=f.text("object_symmetry", SYMMETRIES, "none"),

@@ -15,6 +15,7 @@ import numpy as np
 
 from fingerflow._checks import FloatArray
 from fingerflow.controller import FingerFlow
+from fingerflow.extent import axis_offsets, extent_flow_batch
 from fingerflow.flow import semi_tangent_flow
 from fingerflow.hull import HandHull
 from fingerflow.profile import cone_direction
@@ -39,22 +40,38 @@ class Trajectories:
 def integrate(
     ff: FingerFlow, q_fingers: FloatArray, starts: FloatArray, duration: float = 10.0, dt: float = 2e-3
 ) -> Trajectories:
-    """RK4 of ``ẋ = f_t(x)`` from every row of ``starts`` for ``duration`` [s] at step ``dt`` [s]."""
+    """RK4 of ``ẋ = f_t(x)`` from every row of ``starts`` for ``duration`` [s] at step ``dt`` [s].
+
+    With ``object_extent: capsule`` the object is the capsule held at ``ᴴR_d`` (its axis
+    ``ᴴR_d e_3``; the orientation regulator converges faster than the translation), the flow
+    is :func:`fingerflow.extent.extent_flow_batch`'s and ``Γ`` is the smallest over the axis."""
     hull = ff.hull(q_fingers)
-    flow = ff.params.flow
+    p = ff.params
+    flow = p.flow
+    capsule = p.object_extent == "capsule"
+    axes = np.tile(p.desired_rotation[:, 2], (len(starts), 1))
+
+    def field(points: FloatArray) -> tuple[FloatArray, FloatArray]:
+        out = semi_tangent_flow(hull, points, flow)
+        if not capsule:
+            return out.velocity, out.gamma
+        velocity, axis_gamma = extent_flow_batch(
+            hull, points, axes, p.object_half_length, out.velocity, p.object_radius, p.flow.barrier
+        )
+        return velocity, np.minimum(out.gamma, axis_gamma)
+
     x = np.array(starts, dtype=float)
     min_gamma = np.full(len(x), np.inf)
     entered = np.zeros(len(x), dtype=bool)
     for _ in range(round(duration / dt)):
-        first = semi_tangent_flow(hull, x, flow)
-        min_gamma = np.minimum(min_gamma, first.gamma)
-        entered |= first.gamma < 1.0
-        k1 = first.velocity
-        k2 = semi_tangent_flow(hull, x + 0.5 * dt * k1, flow).velocity
-        k3 = semi_tangent_flow(hull, x + 0.5 * dt * k2, flow).velocity
-        k4 = semi_tangent_flow(hull, x + dt * k3, flow).velocity
+        k1, gamma = field(x)
+        min_gamma = np.minimum(min_gamma, gamma)
+        entered |= gamma < 1.0
+        k2 = field(x + 0.5 * dt * k1)[0]
+        k3 = field(x + 0.5 * dt * k2)[0]
+        k4 = field(x + dt * k3)[0]
         x = x + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-    last = hull.gamma(x)
+    last = field(x)[1]
     return Trajectories(
         starts=np.array(starts, dtype=float),
         final=x,
@@ -143,6 +160,8 @@ def sweep(
     for index, q in enumerate(configs):
         hull = ff.hull(q)
         x0 = sample_starts(hull, attractor, starts, radius, rng)
+        if ff.params.object_extent == "capsule":  # starts where the whole capsule is clear
+            x0 = _capsule_clear(ff, hull, x0, starts, radius, rng)
         result = integrate(ff, q, x0, duration, dt)
         dist = result.distance(attractor)
         ok = dist <= tolerance
@@ -174,6 +193,24 @@ def sweep(
         min_gamma=lowest,
         failures=failures,
     )
+
+
+def _capsule_clear(
+    ff: FingerFlow, hull: HandHull, x0: FloatArray, count: int, radius: float, rng: np.random.Generator
+) -> FloatArray:
+    """``count`` starts whose capsule at ``ᴴR_d`` lies outside the hull, drawn as ``x0`` was."""
+    p = ff.params
+    offsets = axis_offsets(p.object_half_length, p.object_radius)
+    kept: list[FloatArray] = []
+    batch = x0
+    for _ in range(100):
+        points = batch[:, None, :] + offsets[None, :, None] * p.desired_rotation[:, 2][None, None, :]
+        clear = hull.gamma(points.reshape(-1, 3)).reshape(len(batch), -1).min(axis=1, initial=np.inf) >= 1.0
+        kept.extend(batch[clear])
+        if len(kept) >= count:
+            break
+        batch = sample_starts(hull, ff.attractor, count, radius, rng)
+    return np.array(kept[:count])
 
 
 def _relative_jump(ff: FingerFlow, q: FloatArray, below: FloatArray, above: FloatArray) -> FloatArray:

@@ -203,8 +203,12 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
     c = Fields(f.raw("controller", {}), "controller")
     ik = IKParams.from_dict({**load_mapping(CONTROLLERS_DIR / "ik.yaml"), **_mapping(c, "ik")}, "controller.ik")
     # over the robot's own file, itself over the paper's values; r_o is the object's radius
-    # (Assumption 1: the tracker knows the object) unless the file says otherwise
-    overrides = {"object_radius": bottle.radius, **_mapping(c, "finger_flow")}
+    # and L its axis' half-length as a capsule (Assumption 1: the tracker knows the object)
+    # unless the file says otherwise
+    given = _mapping(c, "finger_flow")
+    radius = given.get("object_radius", bottle.radius)
+    half_length = max(bottle.height / 2.0 - radius, 0.0) if isinstance(radius, (int, float)) else 0.0
+    overrides = {"object_radius": bottle.radius, "object_half_length": half_length, **given}
     try:
         finger_flow = robot.finger_flow_with(overrides)
     except ConfigError as error:

@@ -1,6 +1,8 @@
 # Finger Flow parameters: the paper's Table D.9 unless marked.
 hull: neodavid_hull.yaml         # path relative to this file, or an inline mapping
 object_radius: 0.025             # r_o [m]: the 5 cm ketchup bottle (Sec. 6)
+object_extent: point             # point (the paper: the centre's circle, Assumption 1) | capsule (ours: fingerflow/extent.py)
+object_half_length: 0.0          # L [m] of the capsule's axis segment (a cylinder of height h: h/2 - r_o)
 attractor: [0.0, 0.0, 0.02]      # x* [m]
 gain: [5.0, 5.0, 3.0]            # A = diag(a1, a1, a3) [1/s], Eq. (10)
 sigma1: 0.01                     # σ1 of Eq. (B.14)
