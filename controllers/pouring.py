@@ -68,10 +68,12 @@ class PostureMotion:
 
 class LiftMotion:
     """What a floating hand does after a confirmed grasp (the arm's pour has no joints to move):
-    lift by ``lift`` [m] along the world's z, then carry by ``carry`` [m] along the world's
-    ``-x``, each over ``blend_time`` with ``k(τ)``, holding the orientation it had at the
-    confirmation. The state is the world pose (4×4) of ``{H}``; the motion its body twist
-    ``[v; ω]`` [m/s, rad/s], a pose servo of gain ``gain`` [1/s] on the path plus the path's
+    lift by ``lift`` [m] along the world's z, then carry by ``carry`` [m] horizontally away
+    from the robot (along the hand's horizontal position from the world origin, where the
+    robot stands; carried toward the robot, the hand ran into its torso), each over
+    ``blend_time`` with ``k(τ)``, holding the orientation it had at the confirmation. The
+    state is the world pose (4×4) of ``{H}``; the motion its body twist ``[v; ω]``
+    [m/s, rad/s], a pose servo of gain ``gain`` [1/s] on the path plus the path's
     own velocity. Unlike Eq. (D.1) the approach twist is not blended out: the path starts at
     rest, and a floating hand has no joints to keep smooth; blended in, the orientation
     regulator of Eq. (20) would keep turning the hand after an object that turns with it."""
@@ -79,14 +81,18 @@ class LiftMotion:
     def __init__(self, blend_time: float, lift: float = 0.10, carry: float = 0.30, gain: float = 10.0) -> None:
         self.blend_time, self.lift, self.carry, self.gain = blend_time, lift, carry, gain
         self._start: FloatArray | None = None
+        self._away = np.array([1.0, 0.0, 0.0])  # the carry's direction, set at the start
 
     def _path(self, t: float, since: float) -> tuple[FloatArray, FloatArray]:
         """Position [m] and velocity [m/s] of the path in the world at ``t``."""
         assert self._start is not None
         T = self.blend_time
         up, along = blend(t, since, T), blend(t, since + T, T)
-        position = self._start[:3, 3] + np.array([-self.carry * along, 0.0, self.lift * up])
-        velocity = np.array([-self.carry * blend_rate(t, since + T, T), 0.0, self.lift * blend_rate(t, since, T)])
+        away = self._away
+        position = self._start[:3, 3] + self.carry * along * away + np.array([0.0, 0.0, self.lift * up])
+        velocity = self.carry * blend_rate(t, since + T, T) * away + np.array(
+            [0.0, 0.0, self.lift * blend_rate(t, since, T)]
+        )
         return position, velocity
 
     def _servo(self, t: float, since: float, pose: FloatArray) -> FloatArray:
@@ -100,6 +106,9 @@ class LiftMotion:
     def pour(self, t: float, since: float, pose: FloatArray, before: FloatArray) -> FloatArray:
         if self._start is None:
             self._start = np.array(pose, dtype=np.float64)
+            horizontal = np.array([pose[0, 3], pose[1, 3], 0.0])
+            norm = float(np.linalg.norm(horizontal))
+            self._away = horizontal / norm if norm > 1e-9 else np.array([1.0, 0.0, 0.0])
         return self._servo(t, since, pose)
 
     def place(self, t: float, since: float, pose: FloatArray) -> FloatArray:

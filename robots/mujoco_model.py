@@ -54,11 +54,19 @@ def _robot_spec(robot: RobotSpec) -> mujoco.MjSpec:
 
 
 FREE_JOINT = "hand_free"
-FLOATING_MASS_SCALE = 1e4  # the floating palm's mass and inertia, times the URDF's
+HAND_TARGET, HAND_SERVO = "hand_target", "hand_servo"
+HAND_SERVO_SOLREF = (0.002, 1.0)  # [s, -]: the stiffest weld a 1 ms step resolves (2 timesteps)
 
 
 def _float_hand(spec: mujoco.MjSpec, robot: RobotSpec) -> None:
-    """Remove the arm and put the palm link (the hand) on a free joint under the world."""
+    """Remove the arm and put the palm link (the hand) on a free joint under the world, held
+    by a stiff weld (``hand_servo``) to a mocap target (``hand_target``) that the plant moves.
+
+    The palm is an ordinary dynamic body: contacts see its velocity (a mocap body's they do
+    not, so a hand on a mocap body drags nothing), and the weld's finite stiffness lets it
+    yield to a contact that would crush it. Imposing the palm's pose and velocity every
+    timestep instead left the solver moving it within the step (an object held by friction
+    slid out), and drove fingers through pinned objects until the simulation diverged."""
     root = spec.joint(robot.arm_joints[0]).parent  # the arm's first moving link
     donor = _robot_spec(robot)
     spec.delete(root)
@@ -67,15 +75,11 @@ def _float_hand(spec: mujoco.MjSpec, robot: RobotSpec) -> None:
     for element in [hand, *hand.find_all(mujoco.mjtObj.mjOBJ_BODY), *hand.find_all(mujoco.mjtObj.mjOBJ_JOINT)]:
         element.name = element.name.removeprefix(prefix)  # the only copy keeps the URDF's names
     hand.add_freejoint(name=FREE_JOINT)
-    # The pose and velocity are imposed every timestep, but within a timestep the solver moves
-    # the palm like any free body: an object held by friction would pull a light palm down
-    # with it (and slip out at about m_o g dt / m_hand per step: 6 mm/s for a 0.4 kg bottle in
-    # neoDavid's 0.66 kg hand; a bottle in a side grasp slid 4 cm in a 10 cm lift). A palm
-    # 10^4 times heavier (gravity is compensated for every robot body, below) makes the
-    # imposed motion exact within a timestep too.
-    hand.mass *= FLOATING_MASS_SCALE
-    hand.inertia = [v * FLOATING_MASS_SCALE for v in hand.inertia]
-    hand.fullinertia = [v * FLOATING_MASS_SCALE for v in hand.fullinertia]  # a URDF's inertia
+    spec.worldbody.add_body(name=HAND_TARGET, mocap=True)
+    servo = spec.add_equality(name=HAND_SERVO, type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY)
+    servo.name1, servo.name2 = HAND_TARGET, hand.name
+    servo.data = [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0]  # the palm's frame on the target's
+    servo.solref = list(HAND_SERVO_SOLREF)
 
 
 def _hand_body_names(spec: mujoco.MjSpec, robot: RobotSpec) -> set[str]:

@@ -19,13 +19,14 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pinocchio as pin
-from fingerflow.robots.mujoco_model import build_model
+from fingerflow.robots.mujoco_model import HAND_TARGET, build_model
 from fingerflow.robots.scene import Scene
 from fingerflow.robots.spec import RobotSpec
 
 from fingerflow._checks import FloatArray, as_array
 
 MAX_REFERENCE_LEAD = 0.05  # [rad] the arm servos' integrated reference stays this close to q
+MAX_HAND_LEAD = (0.01, 0.1)  # [m, rad] the floating hand's target stays this close to the palm
 
 _CONTACT_TYPES = (
     mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS,
@@ -60,6 +61,7 @@ class Plant:
         free = self.index.hand_free
         self._free_qpos = int(self.model.jnt_qposadr[free]) if free >= 0 else -1
         self._free_dof = int(self.model.jnt_dofadr[free]) if free >= 0 else -1
+        self._target = int(self.model.body(HAND_TARGET).mocapid[0]) if free >= 0 else -1
         self._hand_pose: FloatArray = np.eye(4)  # the floating hand's commanded pose of {H} in the world
         self._body_in_hand: FloatArray = np.eye(4)  # the floating body's frame in {H} (constant)
         # the robot's bodies: everything below the world that is not the scene's
@@ -96,7 +98,7 @@ class Plant:
             body = self._pose(self.model.jnt_bodyid[self.index.hand_free])
             self._body_in_hand = np.asarray(np.linalg.solve(self.frame_pose("hand"), body), dtype=np.float64)
             self._hand_pose = as_array("hand_pose", hand_pose, (4, 4)).copy()
-            self._set_hand(np.zeros(6))
+            self._place_hand()
         self.data.qpos[self.index.qpos] = q[n_arm - self._n_arm :]
         self.data.act[self._arm_act] = q[: self._n_arm]
         self.data.ctrl[self.index.finger_actuators] = q[n_arm:]
@@ -112,26 +114,32 @@ class Plant:
         out: FloatArray = self.data.qpos[self.index.qpos[self._n_arm :]].copy()
         return out
 
-    def _set_hand(self, twist: FloatArray) -> None:
-        """Put the floating body where the commanded ``{H}`` pose puts it, moving with the body
-        twist ``[v; ω]`` of ``{H}`` (MuJoCo's free joint: world linear velocity of the body's
-        origin, angular velocity in the body's frame)."""
-        body = self._hand_pose @ self._body_in_hand
+    def _target_pose(self) -> FloatArray:
+        """The world pose (4×4) of the floating palm's body frame where the command puts it."""
+        body: FloatArray = self._hand_pose @ self._body_in_hand
+        return body
+
+    def _set_target(self) -> None:
+        body = self._target_pose()
         quat = np.empty(4)
         mujoco.mju_mat2Quat(quat, body[:3, :3].ravel())
+        self.data.mocap_pos[self._target] = body[:3, 3]
+        self.data.mocap_quat[self._target] = quat
+
+    def _place_hand(self) -> None:
+        """Put the palm at rest on its target (a reset)."""
+        self._set_target()
         a, d = self._free_qpos, self._free_dof
-        self.data.qpos[a : a + 3] = body[:3, 3]
-        self.data.qpos[a + 3 : a + 7] = quat
-        rotation = self._hand_pose[:3, :3]
-        omega = rotation @ twist[3:]  # world
-        offset = body[:3, 3] - self._hand_pose[:3, 3]  # {H} origin to the body's origin
-        self.data.qvel[d : d + 3] = rotation @ twist[:3] + np.cross(omega, offset)
-        self.data.qvel[d + 3 : d + 6] = body[:3, :3].T @ omega
+        self.data.qpos[a : a + 3] = self.data.mocap_pos[self._target]
+        self.data.qpos[a + 3 : a + 7] = self.data.mocap_quat[self._target]
+        self.data.qvel[d : d + 6] = 0.0
 
     def step_hand(self, hand_twist: FloatArray, finger_targets: FloatArray, steps: int = 1) -> None:
-        """Move a floating hand along the body twist ``[v; ω]`` of ``{H}`` [m/s, rad/s]
-        exactly (its pose integrated on SE(3) and imposed every timestep, so contacts push
-        the object but never the hand) with ``q_{f,r}`` [rad] on the finger servos."""
+        """Move a floating hand along the body twist ``[v; ω]`` of ``{H}`` [m/s, rad/s] with
+        ``q_{f,r}`` [rad] on the finger servos: the commanded pose, integrated on SE(3) every
+        timestep, is the target of the palm's stiff weld. The target never leads the palm by
+        more than ``MAX_HAND_LEAD`` (m, rad): a hand held up by a contact stops there, as an
+        arm's servo would, instead of winding its weld up into a crushing force."""
         if not self.floating:
             raise ValueError(f"step_hand needs plant.mount: floating; robot {self.robot.name!r} is on its arm")
         twist = as_array("hand_twist", hand_twist, (6,))
@@ -141,7 +149,13 @@ class Plant:
         motion = pin.exp6(pin.Motion(twist * self.timestep)).homogeneous  # body twist increment
         for _ in range(steps):
             self._hand_pose = self._hand_pose @ motion
-            self._set_hand(twist)
+            actual = self.frame_pose("hand")
+            lead = pin.log6(np.linalg.solve(actual, self._hand_pose)).vector  # [v; ω] of the lead
+            linear, angular = float(np.linalg.norm(lead[:3])), float(np.linalg.norm(lead[3:]))
+            scale = min(1.0, MAX_HAND_LEAD[0] / max(linear, 1e-300), MAX_HAND_LEAD[1] / max(angular, 1e-300))
+            if scale < 1.0:
+                self._hand_pose = actual @ pin.exp6(pin.Motion(lead * scale)).homogeneous
+            self._set_target()
             mujoco.mj_step(self.model, self.data)
 
     def step(self, arm_velocity: FloatArray, finger_targets: FloatArray, steps: int = 1) -> None:

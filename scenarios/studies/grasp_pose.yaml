@@ -1,18 +1,49 @@
-# The grasp pose's rule (issue 13): the paper's ᴴR_d = R_x(π/2) puts the 20 cm roly-poly's end
-# into this hand's thumb at every stage of the closing (`fingerflow cage --params
-# robots/neodavid/finger_flow.yaml --object-height 0.2`: clearance 0.009 < 1); the rule's
-# choice, a spin of 40° about the palm normal, clears it (2.39). Both on the floating hand
-# with perfect perception (the ladder's floating_hand rung), on the same starts (seed 0).
-title: "Grasp pose: the paper's R_d against the cage rule's, floating hand, perfect perception"
+# The floating hand's rules, one added at a time (issue 13): the ladder's floating_hand rung
+# (the hand alone on a free joint following Finger Flow exactly, perfect perception) on the
+# same 100 roly-poly starts (seed 0), each cell the one above plus one change:
+# - rule_pose: ᴴR_d by the grasp pose's rule (`fingerflow cage --params
+#   robots/neodavid/finger_flow.yaml --object-height 0.2 --choose`): the paper's R_x(π/2) puts
+#   the bottle's end into the thumb (clearance 0.009); R_z(40°) R_x(π/2) clears it (2.39);
+# - closing_rule: Q_f by the closing rule on the bottle's axis (`fingerflow closing --params
+#   FILE --object-height 0.2 --choose --starts 30`, FILE = the cell above's Finger Flow):
+#   Table D.9's diag(80, 1, 260) lets the fingers close on it from 19 of 30 starts,
+#   diag(5120, 5120, 260) from none;
+# - clearance_rule: the hull inflated by r_o (a Minkowski sum: at Γ = 1 the object clears
+#   the finger, `fingerflow robot check`'s clearance) instead of Eq. (A.13)'s r_o/2;
+# - capsule: the object's extent (object_extent: capsule, fingerflow/extent.py);
+# - still: the roly-poly given no initial push (the ladder's "object not pushed").
+title: "Floating hand: the grasp pose, closing and clearance rules and the object's extent, one at a time"
 scenario: roly_poly
 trials: 100
+overrides:
+  tracker: {perfect: true}
+  robot: {name: neodavid, mount: floating}
 cells:
-  paper_pose:
-    overrides: {tracker: {perfect: true}, robot: {name: neodavid, mount: floating}}
+  paper_pose: {}
   rule_pose:
-    overrides:
-      tracker: {perfect: true}
-      robot: {name: neodavid, mount: floating}
+    overrides: &pose
       controller:
         finger_flow:
           desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846, 0.32361557711818467], angle_deg: 96.7177134641804}
+  closing_rule:
+    overrides: &closing
+      controller:
+        finger_flow:
+          desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846, 0.32361557711818467], angle_deg: 96.7177134641804}
+          finger_gain: [5120.0, 5120.0, 260.0]
+  clearance_rule:
+    overrides: *closing
+    hull: {inflation: 1.0}
+  capsule:
+    overrides: &capsule
+      controller:
+        finger_flow:
+          desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846, 0.32361557711818467], angle_deg: 96.7177134641804}
+          finger_gain: [5120.0, 5120.0, 260.0]
+          object_extent: capsule
+    hull: {inflation: 1.0}
+  still:
+    overrides:
+      <<: *capsule
+      setup: {initial_speed: [0.0, 0.0]}
+    hull: {inflation: 1.0}

@@ -48,5 +48,6 @@ def test_a_floating_hand_lifts_then_carries_holding_its_orientation() -> None:
         pose = pose @ pin.exp6(pin.Motion(twist * dt)).homogeneous
         if k == 2000:
             assert np.allclose(pose[:3, 3] - start[:3, 3], [0.0, 0.0, 0.1], atol=2e-3)  # lifted, not yet carried
-    assert np.allclose(pose[:3, 3] - start[:3, 3], [-0.3, 0.0, 0.1], atol=1e-3)
+    away = np.array([0.5, -0.2, 0.0]) / np.hypot(0.5, 0.2)  # from the robot (the origin) out
+    assert np.allclose(pose[:3, 3] - start[:3, 3], 0.3 * away + [0.0, 0.0, 0.1], atol=1e-3)
     assert np.allclose(pose[:3, :3], start[:3, :3], atol=1e-9)  # the approach twist is not blended in

@@ -14,7 +14,9 @@ from fingerflow.robots.spec import RobotSpec
 from fingerflow._yaml import ConfigError
 
 
-def test_a_floating_hand_follows_its_body_twist_exactly(spec: RobotSpec) -> None:
+def test_a_floating_hand_follows_its_body_twist_closely(spec: RobotSpec) -> None:
+    """The palm follows the commanded twist through its stiff weld: after 1 s of a twist
+    with every component non-zero, within 1 mm and 0.25 deg of the exact pose."""
     floating = spec.with_plant(mount="floating")
     plant = Plant(floating)
     start = PinocchioRobot(spec).frame_pose(spec.home(), "hand")
@@ -24,9 +26,29 @@ def test_a_floating_hand_follows_its_body_twist_exactly(spec: RobotSpec) -> None
     twist = np.array([0.1, -0.05, 0.02, 0.3, -0.2, 0.4])
     plant.step_hand(twist, spec.finger_configuration("hand_cage"), steps=round(1.0 / plant.timestep))
     expected = start @ pin.exp6(pin.Motion(twist * 1.0)).homogeneous
-    assert np.abs(plant.frame_pose("hand") - expected).max() < 1e-9
+    error = pin.log6(np.linalg.solve(expected, plant.frame_pose("hand"))).vector
+    assert np.linalg.norm(error[:3]) < 1e-3 and np.degrees(np.linalg.norm(error[3:])) < 0.25, error
     with pytest.raises(ValueError, match="step_hand"):
         plant.step(np.zeros(len(spec.arm_active)), spec.finger_configuration("hand_cage"))
+
+
+def test_a_floating_hand_stops_at_what_holds_it_up(neodavid: RobotSpec) -> None:
+    """Driven down onto a table for 1 s, the palm stops on it: its target leads it by at most
+    MAX_HAND_LEAD, so the contact force stays bounded and the fingers stay within their limits."""
+    spec = neodavid.with_plant(mount="floating")
+    plant = Plant(spec, Scene(table=Table(position=(0.55, -0.2), height=1.0, radius=0.4)))
+    hand = np.eye(4)
+    hand[:3, :3] = np.diag([1.0, -1.0, -1.0])  # x3, out of the palm, points down
+    hand[:3, 3] = [0.55, -0.2, 1.1]
+    plant.reset(spec.home(), hand_pose=hand)
+    down, cage = np.array([0.0, 0.0, 0.3, 0.0, 0.0, 0.0]), spec.finger_configuration("hand_cage")
+    plant.step_hand(down, cage, steps=500)  # 15 cm of command: the table is 10 cm down
+    held = plant.frame_pose("hand")[2, 3]
+    plant.step_hand(down, cage, steps=500)
+    assert abs(plant.frame_pose("hand")[2, 3] - held) < 1e-3 and held > 0.95  # stopped on the table
+    lower, upper = plant.model.jnt_range[plant.model.jnt_limited.astype(bool)].T
+    q = plant.data.qpos[plant.model.jnt_qposadr[plant.model.jnt_limited.astype(bool)]]
+    assert np.all(q > lower - 0.05) and np.all(q < upper + 0.05)
 
 
 def test_a_floating_hand_drags_an_object_by_friction(neodavid: RobotSpec) -> None:

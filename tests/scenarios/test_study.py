@@ -147,7 +147,8 @@ def test_bad_study_fields_are_named(tmp_path: Path, cells: dict[str, Any], messa
 
 def test_an_unknown_study_or_scenario_is_named(tmp_path: Path) -> None:
     with pytest.raises(
-        ValueError, match=r"study must be one of \['ladder', 'robots', 'table2', 'table3', 'table4'\], got 'table9'"
+        ValueError,
+        match=r"study must be one of \['grasp_pose', 'ladder', 'robots', 'table2', 'table3', 'table4'\], got 'table9'",
     ):
         run_study("table9", tmp_path)
     with pytest.raises(ConfigError, match=r"scenario: no such scenario 'moon'"):
@@ -165,3 +166,17 @@ def test_the_ladder_runs_its_rungs_on_the_same_starts(tmp_path: Path, capsys: py
         assert paired["cell"] == before and paired["pairs"] == 1 and 0.0 < paired["grasped"]["p"] <= 1.0
         assert 0 <= figures[name]["grasped"] <= 1
     assert "McNemar p vs the cell above" in (tmp_path / "study.md").read_text()
+
+
+def test_the_grasp_pose_study_adds_one_rule_per_cell(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    cells = ["paper_pose", "rule_pose", "closing_rule", "clearance_rule", "capsule", "still"]
+    study = load_study(STUDIES["grasp_pose"])
+    assert [c.name for c in study.cells] == cells
+    ff = {c.name: c.scenario.controller.finger_flow for c in study.cells}
+    assert not np.allclose(ff["paper_pose"].desired_rotation, ff["rule_pose"].desired_rotation)
+    assert ff["closing_rule"].finger_gain.tolist() == [5120.0, 5120.0, 260.0]
+    assert (ff["closing_rule"].hull.inflation, ff["clearance_rule"].hull.inflation) == (0.5, 1.0)
+    assert (ff["clearance_rule"].object_extent, ff["capsule"].object_extent) == ("point", "capsule")
+    assert all(c.scenario.robot.plant.mount == "floating" and c.scenario.tracker.perfect for c in study.cells)
+    figures = _study("grasp_pose", tmp_path, 1, capsys, "--workers", "2")
+    assert all(figures[name]["trials"] == 1 for name in cells)
