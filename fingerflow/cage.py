@@ -32,6 +32,12 @@ from fingerflow.params import axis_angle
 STAGES = (0.0, 0.25, 0.5, 0.75, 1.0)  # closing stages ε at which the clearance is taken
 
 
+def cylinder_half_length(height: float, radius: float) -> float:
+    """``L = h/2 - r_o`` [m]: the half-length of the axis segment whose capsule of radius
+    ``radius`` is as long as a cylinder of height ``height`` (0 for a squat one)."""
+    return max(height / 2.0 - radius, 0.0)
+
+
 def axis_points(centre: FloatArray, axis: FloatArray, half_length: float, spacing: float) -> FloatArray:
     """Points ``centre + s axis`` (N, 3) [m], ``s`` from ``-half_length`` to ``half_length``
     at most ``spacing`` [m] apart (the centre alone for ``half_length = 0``)."""

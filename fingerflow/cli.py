@@ -105,6 +105,7 @@ def cmd_reach(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def cmd_closing(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.cage import cylinder_half_length
     from fingerflow.closing import choose_finger_gain, closing_check, closing_starts
 
     if args.starts < 1:
@@ -112,7 +113,7 @@ def cmd_closing(args: argparse.Namespace) -> dict[str, Any]:
     if args.object_height < 0.0:
         raise SystemExit(f"fingerflow closing: --object-height must be >= 0 [m], got {args.object_height}")
     ff = _controller(args)
-    half_length = max(args.object_height / 2.0 - ff.params.object_radius, 0.0)
+    half_length = cylinder_half_length(args.object_height, ff.params.object_radius)
     starts = closing_starts(ff, args.starts, args.seed)
     if not args.choose:
         return closing_figures(closing_check(ff, starts, args.seed, half_length=half_length))
@@ -128,13 +129,13 @@ def cmd_closing(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def cmd_cage(args: argparse.Namespace) -> dict[str, Any]:
-    from fingerflow.cage import cage_fit, choose_desired_rotation
+    from fingerflow.cage import cage_fit, choose_desired_rotation, cylinder_half_length
     from fingerflow.orientation import rotation_vector
 
     if not args.object_height > 0.0:
         raise SystemExit(f"fingerflow cage: --object-height must be > 0 [m], got {args.object_height}")
     ff = _controller(args)
-    half_length = max(args.object_height / 2.0 - ff.params.object_radius, 0.0)
+    half_length = cylinder_half_length(args.object_height, ff.params.object_radius)
     own = cage_fit(ff, ff.params.desired_rotation, half_length)
     out: dict[str, Any] = {"half_length_m": half_length, "own": cage_figures(own)}
     if args.choose:

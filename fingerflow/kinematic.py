@@ -81,14 +81,14 @@ def reach(
     region = Region.CONE
     steps = round(duration / dt)
     every = max(1, round(0.005 / dt))
-    cage = ff.hull(p.hand_cage)
+    cage = ff.hull(p.hand_cage) if half_length > 0.0 else None
     for step in range(steps):
         x = hand_r.T @ (obj_p - hand_p)
         out = ff.step(x, hand_r.T @ obj_r, q)
         region = out.region
         if float(np.linalg.norm(x - ff.attractor)) > caged:
             min_gamma = min(min_gamma, out.gamma)
-            if half_length > 0.0 and step % every == 0:
+            if cage is not None and step % every == 0:
                 axis = hand_r.T @ obj_r[:, 2]
                 points = axis_points(x, axis, half_length, p.object_radius / 4.0)
                 clear = cage.gamma(points) >= 1.0  # what the open hand leaves clear

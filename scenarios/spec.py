@@ -37,6 +37,7 @@ from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec, load_spec
 from fingerflow.scenarios.tracker import TrackerParams
 
 from fingerflow._yaml import ConfigError, Fields, load_mapping
+from fingerflow.cage import cylinder_half_length
 from fingerflow.params import FingerFlowParams
 
 KINDS = ("tabletop", "swinging_bottle", "handover", "roly_poly")
@@ -207,7 +208,7 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
     # unless the file says otherwise
     given = _mapping(c, "finger_flow")
     radius = given.get("object_radius", bottle.radius)
-    half_length = max(bottle.height / 2.0 - radius, 0.0) if isinstance(radius, (int, float)) else 0.0
+    half_length = cylinder_half_length(bottle.height, radius) if isinstance(radius, (int, float)) else 0.0
     overrides = {"object_radius": bottle.radius, "object_half_length": half_length, **given}
     try:
         finger_flow = robot.finger_flow_with(overrides)

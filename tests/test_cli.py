@@ -46,6 +46,8 @@ def test_closing_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert figures["reached"] + figures["entered_before_caged"] >= 0 and isinstance(figures["passed"], bool)
     with pytest.raises(SystemExit, match="--starts must be >= 1, got 0"):
         main(["closing", "--starts", "0"])
+    with pytest.raises(SystemExit, match=r"--object-height must be >= 0 \[m\], got -0.2"):
+        main(["closing", "--object-height", "-0.2"])
 
 
 def test_reach_with_fingers_following_exactly(capsys: pytest.CaptureFixture[str]) -> None:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from fingerflow.robots.spec import load_spec
 
-from fingerflow.cage import spun
+from fingerflow.cage import cylinder_half_length, spun
 from fingerflow.closing import closing_check, closing_starts, finger_gain_candidates
 from fingerflow.controller import FingerFlow
 from fingerflow.kinematic import reach
@@ -66,7 +66,7 @@ def test_a_long_objects_axis_is_checked_and_the_rules_gain_for_it_passes() -> No
     )
     ff = FingerFlow(params)
     starts = closing_starts(ff, 6, SEED)
-    half = 0.2 / 2 - 0.03
+    half = cylinder_half_length(0.2, 0.03)
     chosen = closing_check(
         FingerFlow(replace(params, finger_gain=np.array([5120.0, 5120.0, 260.0]))), starts, SEED, half_length=half
     )
