@@ -6,20 +6,24 @@ other fingers, which the flow never looks at. The paper's outlook takes "the pla
 object's point closest to the hull" instead. Ours, for a cylinder or capsule of radius ``r_o``
 about the segment ``c + s a``, ``|s| ≤ L`` (``a`` the object's axis in ``{H}``):
 
-1. the axis points ``p_j`` (at most ``r_o / 2`` apart) and their ``Γ_j`` on the hull inflated
-   by ``r_o`` (Eq. (A.13)); the critical point ``k`` is the one of smallest ``Γ`` among those
-   farther than ``r_o`` from the centre (the centre's own circle is the paper's flow's);
-2. within a skin of width ``b`` (``r_o``) outside the hull at ``p_k`` (its distance to the
-   boundary, to first order ``d_k = (Γ_k - 1)/|∇Γ|``), the inward part of the centre's flow
-   ``f_t(c)`` along the hull's outward normal ``n_k`` at ``p_k`` is removed, fully within the
-   margin ``δ`` (the flow's ``barrier``, 1 mm) of the boundary:
+1. the axis points ``p_j`` (at most ``r_o / 2`` apart) farther than ``r_o`` from the centre
+   (the centre's own circle is the paper's flow's) and their ``Γ_j`` on the hull inflated by
+   ``r_o`` (Eq. (A.13)); to first order each lies ``d_j = (Γ_j - 1)/|∇Γ_j|`` outside the boundary;
+2. every point within a skin of width ``b`` (``r_o``) of the boundary keeps the inward part
+   of the flow along the hull's outward normal ``n_j`` at ``p_j`` only in proportion
+   ``1 - w_j``, ``w_j = clip((b - d_j) / (b - δ), 0, 1)``, none of it within the margin ``δ``
+   (the flow's ``barrier``, 1 mm) of the boundary:
 
-       f = f_t(c) - w_k min(0, f_t(c)·n_k) n_k,   w_k = clip((b - d_k) / (b - δ), 0, 1)
+       f = argmin |f - f_t(c)|  subject to  n_j·f ≥ (1 - w_j) min(0, f_t(c)·n_j)  for every j,
 
-   and ``f`` is rescaled to the speed of ``f_t(c)``, so the object slides along the hull at
-   ``p_k`` instead of slowing down. On the boundary (``Γ_k = 1``) the critical point does not
-   move into the hull: no point of the axis penetrates (O2 for the capsule, checked by
-   ``fingerflow verify --object-half-length``).
+   solved by cyclic projection onto the half-spaces (exact for one active point, where it is
+   ``f_t - w min(0, f_t·n) n``); ``f`` is then rescaled to the speed of ``f_t(c)``, so the
+   object slides along the hull instead of slowing down. On the boundary (``Γ_j = 1``) no
+   point of the axis moves into the hull (O2 for the capsule, checked by ``fingerflow
+   verify`` with ``object_extent: capsule``). All points at once, not only the one of
+   smallest ``Γ``: where two neighbours lie in a crease of the hull, holding one out alone
+   lets the flow push the other in (a sweep start of the capsule cell went to ``Γ = 0.0004``
+   so, the two points taking turns as the critical one every 6 ms).
 
 The object translates rigidly in ``{H}`` under the flow, so the velocity of ``p_k`` is the
 centre's. Where the centre is the closest point, or the axis is far from the hull, the flow
@@ -34,6 +38,10 @@ import numpy as np
 
 from fingerflow._checks import FloatArray
 from fingerflow.hull import HandHull, rows_of
+
+# Sweeps of cyclic projection: two points in a crease settle within a few; each costs one dot
+# product per point in the skin.
+PROJECTION_PASSES = 8
 
 
 def axis_offsets(half_length: float, radius: float) -> FloatArray:
@@ -56,8 +64,8 @@ def extent_flow(
     skin: float,
     margin: float,
 ) -> tuple[FloatArray, float]:
-    """The centre's flow ``flow`` (3,) [m/s] corrected at the capsule's critical point (skin
-    ``b`` and margin ``δ`` [m]); returns it and that point's ``Γ`` (``inf`` without axis points)."""
+    """The centre's flow ``flow`` (3,) [m/s] corrected at the capsule's axis points in the skin
+    ``b`` (margin ``δ``) [m]; returns it and the axis' smallest ``Γ`` (``inf`` without axis points)."""
     corrected, gamma = extent_flow_batch(
         hull, centre[None], axis[None], half_length, np.asarray(flow)[None], skin, margin
     )
@@ -72,9 +80,11 @@ def extent_flow_batch(
     flows: FloatArray,
     skin: float,
     margin: float,
+    passes: int = PROJECTION_PASSES,
 ) -> tuple[FloatArray, FloatArray]:
     """:func:`extent_flow` for N objects: centres, axes, flows (N, 3); returns the corrected
-    flows (N, 3) [m/s] and each critical point's ``Γ`` (N,) (``inf`` without axis points)."""
+    flows (N, 3) [m/s] and each object's smallest axis ``Γ`` (N,) (``inf`` without axis points).
+    ``passes`` sweeps of cyclic projection over the points in the skin."""
     f = np.array(flows, dtype=float)
     n = len(f)
     s = axis_offsets(half_length, hull.object_radius)
@@ -83,21 +93,23 @@ def extent_flow_batch(
     points = np.asarray(centres, dtype=float)[:, None, :] + s[None, :, None] * np.asarray(axes, dtype=float)[:, None, :]
     mer, prof, near = hull.nearest(points.reshape(-1, 3))
     gammas = near.gamma.reshape(n, len(s))
-    k = np.argmin(gammas, axis=1)
-    flat = np.arange(n) * len(s) + k
-    gamma = gammas[np.arange(n), k]
-    distance = (gamma - 1.0) / np.maximum(near.slope[flat], 1e-12)
-    width = max(skin - margin, 1e-12)
-    weight = np.clip((skin - distance) / width, 0.0, 1.0)
-    rows = np.flatnonzero(weight > 0.0)
-    if rows.size:
-        chosen = flat[rows]
-        normal = hull.surface_normal(rows_of(mer, chosen), rows_of(prof, chosen), rows_of(near, chosen))
-        g = f[rows]
-        speed = np.linalg.norm(g, axis=1)
-        inward = np.minimum(np.einsum("ij,ij->i", g, normal), 0.0)
-        corrected = g - (weight[rows] * inward)[:, None] * normal
-        norm = np.linalg.norm(corrected, axis=1)
+    distance = (near.gamma - 1.0) / np.maximum(near.slope, 1e-12)
+    weight = np.clip((skin - distance) / max(skin - margin, 1e-12), 0.0, 1.0)
+    active = np.flatnonzero(weight > 0.0)  # flat indices of (object, point) in the skin
+    if active.size:
+        row = active // len(s)
+        normal = hull.surface_normal(rows_of(mer, active), rows_of(prof, active), rows_of(near, active))
+        floor = (1.0 - weight[active]) * np.minimum(np.einsum("ij,ij->i", f[row], normal), 0.0)
+        rows = np.unique(row)
+        speed = np.linalg.norm(f[rows], axis=1)
+        for _ in range(passes):
+            for j in range(len(s)):  # one point of every object at a time: rows stay distinct
+                at = np.flatnonzero(active % len(s) == j)
+                if not at.size:
+                    continue
+                short = np.minimum(np.einsum("ij,ij->i", f[row[at]], normal[at]) - floor[at], 0.0)
+                f[row[at]] -= short[:, None] * normal[at]
+        norm = np.linalg.norm(f[rows], axis=1)
         scale = np.where(norm > 0.0, speed / np.where(norm > 0.0, norm, 1.0), 1.0)
-        f[rows] = corrected * scale[:, None]
-    return f, gamma
+        f[rows] *= scale[:, None]
+    return f, gammas.min(axis=1)

@@ -10,9 +10,14 @@ from fingerflow.robots.spec import load_spec
 
 from fingerflow.controller import FingerFlow
 from fingerflow.extent import axis_offsets, extent_flow, extent_flow_batch
-from fingerflow.verify import sweep
+from fingerflow.params import axis_angle
+from fingerflow.verify import PENETRATION_MARGIN, integrate, sample_configurations, sweep
 
 RADIUS, HALF = 0.03, 0.07  # the 20 cm roly-poly
+# the grasp pose's rule for it (`fingerflow cage --object-height 0.2 --choose`)
+RULE_POSE = axis_angle(
+    np.array([0.8891264907159884, 0.3236155771181846, 0.32361557711818467]), np.deg2rad(96.7177134641804)
+)
 
 
 @pytest.fixture(scope="module")
@@ -87,3 +92,26 @@ def test_the_capsule_flow_converges_without_penetration(ff: FingerFlow) -> None:
     report = sweep(capsule, configurations=1, starts=30, seed=5, duration=4.0)
     assert report.converged == report.trajectories and report.penetrated == 0, report
     assert report.min_gamma >= 1.0
+
+
+def test_two_axis_points_in_a_crease_both_stay_out(ff: FingerFlow) -> None:
+    """A start of the capsule cell's sweep (`fingerflow verify --seed 3`, its second
+    configuration): two neighbouring axis points meet the hull in a crease; corrected one at
+    a time they took turns as the critical one and the axis went to ``Γ = 0.0004``."""
+    base = ff.params
+    cell = FingerFlow(
+        replace(
+            base,
+            hull=replace(base.hull, inflation=1.0),
+            object_extent="capsule",
+            finger_gain=np.array([5120.0, 5120.0, 260.0]),
+            desired_rotation=RULE_POSE,
+        )
+    )
+    q = sample_configurations(cell, 2, 0.5, np.random.default_rng(3))[1]
+    start = np.array([[-0.3861225173779367, -0.2632781807891642, 0.05576859502056761]])
+    hull = cell.hull(q)
+    assert hull.gamma(start)[0] > 1.0
+    result = integrate(cell, q, start, duration=3.0)
+    assert result.min_gamma[0] >= 1.0 - PENETRATION_MARGIN and not result.entered[0]
+    assert result.distance(cell.attractor)[0] < 1e-3
