@@ -14,6 +14,7 @@ import numpy as np
 
 from fingerflow._yaml import ConfigError
 from fingerflow.controller import FingerFlow
+from fingerflow.kinematic import FingerClearance
 
 Command = Callable[[argparse.Namespace], dict[str, Any]]
 
@@ -105,27 +106,50 @@ def cmd_reach(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def cmd_closing(args: argparse.Namespace) -> dict[str, Any]:
+    return closing_command(_controller(args), args, "fingerflow closing")
+
+
+def closing_command(
+    ff: FingerFlow,
+    args: argparse.Namespace,
+    command: str,
+    finger_clearance: Callable[[float], FingerClearance] | None = None,
+) -> dict[str, Any]:
+    """The closing rule's check (or ``--choose``) of ``ff`` with the arguments of
+    :func:`closing_arguments`; ``finger_clearance(half_length)`` gives a robot's real fingers
+    for the seated rule (``fingerflow robot closing``)."""
     from fingerflow.cage import cylinder_half_length
     from fingerflow.closing import choose_finger_gain, closing_check, closing_starts
 
     if args.starts < 1:
-        raise SystemExit(f"fingerflow closing: --starts must be >= 1, got {args.starts}")
+        raise SystemExit(f"{command}: --starts must be >= 1, got {args.starts}")
     if args.object_height < 0.0:
-        raise SystemExit(f"fingerflow closing: --object-height must be >= 0 [m], got {args.object_height}")
-    ff = _controller(args)
+        raise SystemExit(f"{command}: --object-height must be >= 0 [m], got {args.object_height}")
     half_length = cylinder_half_length(args.object_height, ff.params.object_radius)
+    clearance = None if finger_clearance is None else finger_clearance(half_length)
     starts = closing_starts(ff, args.starts, args.seed)
     if not args.choose:
-        return closing_figures(closing_check(ff, starts, args.seed, half_length=half_length))
+        report = closing_check(ff, starts, args.seed, half_length=half_length, finger_clearance=clearance)
+        return closing_figures(report)
     try:
-        gain, reports = choose_finger_gain(ff, starts, args.seed, half_length=half_length)
+        gain, reports = choose_finger_gain(ff, starts, args.seed, half_length=half_length, finger_clearance=clearance)
     except ValueError as error:
-        raise SystemExit(f"fingerflow closing: {error}") from error
+        raise SystemExit(f"{command}: {error}") from error
     out: dict[str, Any] = {"chosen_finger_gain": [float(g) for g in gain]}
     for report in reports:
         key = "x".join(f"{g:g}" for g in report.finger_gain)
         out[key] = closing_figures(report)
     return out
+
+
+def closing_arguments(p: argparse.ArgumentParser) -> None:
+    """The arguments of the closing rule's commands."""
+    p.add_argument("--starts", type=int, default=100, help="starts of the verify sweep")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--choose", action="store_true", help="try the paper's Q_f, then larger gains")
+    p.add_argument(
+        "--object-height", type=float, default=0.0, help="a cylinder's height h [m]: check its axis, not its centre"
+    )
 
 
 def cmd_cage(args: argparse.Namespace) -> dict[str, Any]:
@@ -167,9 +191,15 @@ def closing_figures(report: Any) -> dict[str, Any]:
     return {
         "finger_gain": list(report.finger_gain),
         "starts": report.starts,
+        "run": report.run,
         "reached": report.reached,
         "entered_before_caged": report.entered,
         "min_gamma_uncaged": report.min_gamma_uncaged,
+        "touched_before_seated": report.touched,
+        "min_finger_clearance_unseated_m": (
+            report.min_finger_clearance_unseated_m if np.isfinite(report.min_finger_clearance_unseated_m) else None
+        ),
+        "failed_start": report.failed_start,
         "passed": report.passed,
     }
 
@@ -224,12 +254,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cage", action="store_true", help="hold the fingers in the hand cage")
 
     p = add("closing", "the paper's rule for Q_f: the object is caged before the fingers close", cmd_closing)
-    p.add_argument("--starts", type=int, default=100, help="starts of the verify sweep")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--choose", action="store_true", help="try the paper's Q_f, then larger palm-plane gains")
-    p.add_argument(
-        "--object-height", type=float, default=0.0, help="a cylinder's height h [m]: check its axis, not its centre"
-    )
+    closing_arguments(p)
 
     p = add(
         "cage", "the grasp pose's rule: a cylinder held at x* with R_d fits the cage at every closing stage", cmd_cage

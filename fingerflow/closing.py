@@ -9,7 +9,13 @@ the object stands still, the fingers follow ``q_{f,r}(ε)``), from every start o
 
 * the object reaches ``x*`` (within ``tolerance``), and
 * until it is caged (within ``r_o`` of ``x*``), the hull posed at the closing fingers never
-  reaches its centre (``Γ ≥ 1``): the fingers never close over the object's path.
+  reaches its centre (``Γ ≥ 1``): the fingers never close over the object's path;
+* given the hand's real geometry (``finger_clearance``, a robot's package has it: ``fingerflow
+  robot closing``), the fingers touch the object only once it is *seated*, at ``x*`` within
+  ``tolerance``: the hull is the method's picture of the fingers, and where the real fingertips
+  reach past it they pinch an object that is caged but not yet seated. In closed loop on
+  neoDavid every grasp that held was confirmed within 1.4 cm of ``x*`` and 19 of 20 that
+  dropped 1.4-3.1 cm from it, held by the fingertips (docs/results.md).
 
 A long object (``half_length > 0``, a cylinder of height ``h`` has ``h/2 - r_o``) is taken as
 the capsule of :mod:`fingerflow.cage`: the hull must reach no point of its axis, not only the
@@ -29,31 +35,38 @@ servos reach a new target with a time constant of about 0.05 s (neoDavid's READM
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from fingerflow._checks import FloatArray
 from fingerflow.controller import FingerFlow
-from fingerflow.kinematic import random_rotation, reach
+from fingerflow.kinematic import FingerClearance, random_rotation, reach
 from fingerflow.verify import sample_starts
 
 
 @dataclass(frozen=True)
 class ClosingReport:
-    """The rule's check over ``starts`` starts: how many reached ``x*``, how many had the
-    closing hull reach the object's centre before it was caged, the smallest such ``Γ``."""
+    """The rule's check over ``starts`` starts (``run`` of them, fewer if it stopped at the
+    first failure): how many reached ``x*``, how many had the closing hull reach the object
+    before it was caged (the smallest such ``Γ``), how many had the real fingers touch it
+    before it was seated (the deepest overlap [m]; ``inf`` when not checked), and the index
+    of the first start that failed."""
 
     finger_gain: tuple[float, float, float]
     starts: int
+    run: int
     reached: int
     entered: int
+    touched: int
     min_gamma_uncaged: float
-    worst_start: tuple[float, float, float] | None
+    min_finger_clearance_unseated_m: float
+    failed_start: int | None
 
     @property
     def passed(self) -> bool:
-        return self.reached == self.starts and self.entered == 0
+        return self.run == self.starts and self.reached == self.starts and self.entered == 0 and self.touched == 0
 
 
 def closing_starts(ff: FingerFlow, count: int, seed: int, radius: float = 0.35) -> FloatArray:
@@ -70,42 +83,67 @@ def closing_check(
     finger_time_constant: float = 0.05,
     tolerance: float = 0.01,
     half_length: float = 0.0,
+    finger_clearance: FingerClearance | None = None,
+    stop_at_failure: bool = False,
+    first: Sequence[int] = (),
 ) -> ClosingReport:
     """Run the rule's check from every row of ``starts`` (object centres in ``{H}`` [m], each
     with a random orientation from ``seed``); fingers follow ``q_{f,r}`` with the given lag [s]
-    (``0``: exactly). The loop runs at the controller's rate (``dt`` = 1 ms, as every shipped
-    scenario): at 2 ms its own discretisation lets a start near the hull cross ``Γ = 1`` by
+    (``0``: exactly); ``finger_clearance`` adds the seated rule; ``stop_at_failure`` ends the
+    check at the first start that fails; the starts indexed by ``first`` run first (each start
+    keeps its orientation). The loop runs at the controller's rate (``dt`` = 1 ms, as every
+    shipped scenario): at 2 ms its own discretisation lets a start near the hull cross ``Γ = 1`` by
     0.3 % with the fingers held in the cage, which is not the closing law's doing."""
     rng = np.random.default_rng(seed)
-    reached = entered = 0
-    lowest, worst = np.inf, None
-    for start in np.asarray(starts, dtype=np.float64):
+    starts = np.asarray(starts, dtype=np.float64)
+    rotations = [random_rotation(rng) for _ in starts]
+    order = list(dict.fromkeys([*first, *range(len(starts))]))
+    reached = entered = touched = run = 0
+    lowest, clearance, failed_start = np.inf, np.inf, None
+    for index in order:
         out = reach(
             ff,
-            start,
-            random_rotation(rng),
+            starts[index],
+            rotations[index],
             duration=duration,
             dt=dt,
             close_fingers=True,
             finger_time_constant=finger_time_constant,
             half_length=half_length,
+            finger_clearance=finger_clearance,
+            seated_distance=tolerance,
         )
-        reached += int(out.position_error_m <= tolerance)
-        entered += int(out.min_gamma_uncaged < 1.0)
+        run += 1
+        failed = [
+            out.position_error_m > tolerance,
+            out.min_gamma_uncaged < 1.0,
+            out.min_finger_clearance_unseated_m < 0.0,
+        ]
+        reached += int(not failed[0])
+        entered += int(failed[1])
+        touched += int(failed[2])
         if out.min_gamma_uncaged < lowest:
-            lowest, worst = out.min_gamma_uncaged, (float(start[0]), float(start[1]), float(start[2]))
+            lowest = out.min_gamma_uncaged
+        clearance = min(clearance, out.min_finger_clearance_unseated_m)
+        if any(failed) and failed_start is None:
+            failed_start = index
+            if stop_at_failure:
+                break
     g = ff.params.finger_gain
     return ClosingReport(
         finger_gain=(float(g[0]), float(g[1]), float(g[2])),
         starts=len(starts),
+        run=run,
         reached=reached,
         entered=entered,
+        touched=touched,
         min_gamma_uncaged=float(lowest),
-        worst_start=worst,
+        min_finger_clearance_unseated_m=float(clearance),
+        failed_start=failed_start,
     )
 
 
-def finger_gain_candidates(paper: FloatArray, largest: float = 64.0, axial: float = 8.0) -> list[FloatArray]:
+def finger_gain_candidates(paper: FloatArray, largest: float = 64.0, axial: float = 64.0) -> list[FloatArray]:
     """The gains :func:`choose_finger_gain` tries, in order: ``paper``, then
     ``diag(k q_1, k q_1, m q_3)`` for ``m = 1, 2, ...`` up to ``axial`` and, for each ``m``,
     ``k = 2, 4, ...`` up to ``largest`` (the palm plane first: the paper's ``q_3`` is kept
@@ -122,12 +160,19 @@ def finger_gain_candidates(paper: FloatArray, largest: float = 64.0, axial: floa
 
 
 def choose_finger_gain(
-    ff: FingerFlow, starts: FloatArray, seed: int = 0, finger_time_constant: float = 0.05, half_length: float = 0.0
+    ff: FingerFlow,
+    starts: FloatArray,
+    seed: int = 0,
+    finger_time_constant: float = 0.05,
+    half_length: float = 0.0,
+    finger_clearance: FingerClearance | None = None,
 ) -> tuple[FloatArray, list[ClosingReport]]:
     """The first of :func:`finger_gain_candidates` (from the controller's own ``Q_f``) that
-    passes :func:`closing_check` from ``starts``, with the report of every gain tried. Raises
-    ``ValueError`` if none passes."""
-    reports = []
+    passes :func:`closing_check` from ``starts``, with the report of every gain tried (a
+    failing gain's check stops at its first failure, and the starts that failed run first
+    for the next gain). Raises ``ValueError`` if none passes."""
+    reports: list[ClosingReport] = []
+    failed: list[int] = []
     for gain in finger_gain_candidates(ff.params.finger_gain):
         report = closing_check(
             FingerFlow(replace(ff.params, finger_gain=gain)),
@@ -135,8 +180,13 @@ def choose_finger_gain(
             seed,
             finger_time_constant=finger_time_constant,
             half_length=half_length,
+            finger_clearance=finger_clearance,
+            stop_at_failure=True,
+            first=failed,
         )
         reports.append(report)
         if report.passed:
             return gain, reports
+        if report.failed_start is not None and report.failed_start not in failed:
+            failed.insert(0, report.failed_start)
     raise ValueError(f"no finger gain passes the closing rule; the last tried: {reports[-1]}")

@@ -99,17 +99,24 @@ def extent_flow_batch(
     if active.size:
         row = active // len(s)
         normal = hull.surface_normal(rows_of(mer, active), rows_of(prof, active), rows_of(near, active))
-        floor = (1.0 - weight[active]) * np.minimum(np.einsum("ij,ij->i", f[row], normal), 0.0)
-        rows = np.unique(row)
-        speed = np.linalg.norm(f[rows], axis=1)
+        rows, group = np.unique(row, return_inverse=True)
+        slot = active % len(s)  # each object's points, padded to (objects, points)
+        normals = np.zeros((len(rows), len(s), 3))
+        floors = np.full((len(rows), len(s)), -np.inf)
+        normals[group, slot] = normal
+        floors[group, slot] = (1.0 - weight[active]) * np.minimum(np.einsum("ij,ij->i", f[row], normal), 0.0)
+        g = f[rows]
+        speed = np.linalg.norm(g, axis=1)
         for _ in range(passes):
-            for j in range(len(s)):  # one point of every object at a time: rows stay distinct
-                at = np.flatnonzero(active % len(s) == j)
-                if not at.size:
-                    continue
-                short = np.minimum(np.einsum("ij,ij->i", f[row[at]], normal[at]) - floor[at], 0.0)
-                f[row[at]] -= short[:, None] * normal[at]
-        norm = np.linalg.norm(f[rows], axis=1)
+            moved = False
+            for j in np.unique(slot):
+                short = np.minimum(np.einsum("ij,ij->i", g, normals[:, j]) - floors[:, j], 0.0)
+                if short.any():
+                    g -= short[:, None] * normals[:, j]
+                    moved = True
+            if not moved:
+                break
+        norm = np.linalg.norm(g, axis=1)
         scale = np.where(norm > 0.0, speed / np.where(norm > 0.0, norm, 1.0), 1.0)
-        f[rows] *= scale[:, None]
+        f[rows] = g * scale[:, None]
     return f, gammas.min(axis=1)

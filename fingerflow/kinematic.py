@@ -8,6 +8,7 @@ method end to end without arm, IK or physics.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,6 +17,11 @@ from fingerflow._checks import FloatArray
 from fingerflow.cage import axis_points
 from fingerflow.controller import FingerFlow
 from fingerflow.flow import Region
+
+FingerClearance = Callable[[FloatArray, FloatArray, FloatArray], float]
+"""``(centre, axis, q_fingers) -> d`` [m]: the smallest distance between the object (its
+centre and axis in ``{H}``) and the hand's fingers at ``q_fingers`` [rad], negative where they
+overlap. The method knows only its hull; a robot's package gives its real geometry."""
 
 
 def exp_so3(omega: FloatArray) -> FloatArray:
@@ -34,7 +40,9 @@ class ReachOutcome:
     """End of one kinematic reach: the object's final pose error and the fingers' state, and
     the smallest ``Γ`` the object's centre met (on the hull posed at the fingers of each
     step) while it was still outside the cage, farther than ``caged_distance`` from ``x*``
-    (``Γ < 1``: the closing fingers' hull ran into the object on its way in)."""
+    (``Γ < 1``: the closing fingers' hull ran into the object on its way in), and the smallest
+    distance between the real fingers and the object while it was farther than
+    ``seated_distance`` from ``x*`` (negative: the fingers closed on it before it was seated)."""
 
     position_error_m: float
     rotation_error_deg: float
@@ -42,6 +50,7 @@ class ReachOutcome:
     final_region: Region
     time_s: float
     min_gamma_uncaged: float = float("inf")
+    min_finger_clearance_unseated_m: float = float("inf")
 
 
 def reach(
@@ -54,6 +63,8 @@ def reach(
     finger_time_constant: float = 0.05,
     caged_distance: float | None = None,
     half_length: float = 0.0,
+    finger_clearance: FingerClearance | None = None,
+    seated_distance: float = 0.01,
 ) -> ReachOutcome:
     """Run the loop from an object pose given in the initial hand frame ``{H}`` (the world).
 
@@ -66,12 +77,14 @@ def reach(
             (:mod:`fingerflow.cage`); ``min_gamma_uncaged`` then also takes, every 5 ms, the
             ``Γ`` of the closing fingers' hull at the segment's points that the hand cage's
             hull leaves clear: what the closing, not the open hand, runs into.
+        finger_clearance: the hand's real fingers against the object; taken every 5 ms
+            while the object is farther than ``seated_distance`` [m] from ``x*``.
     """
     if finger_time_constant < 0.0 or not np.isfinite(finger_time_constant):
         raise ValueError(f"finger_time_constant must be a finite number >= 0, got {finger_time_constant!r}")
     caged = ff.params.object_radius if caged_distance is None else caged_distance
     follow = 1.0 if finger_time_constant == 0.0 else min(1.0, dt / finger_time_constant)
-    min_gamma = np.inf
+    min_gamma = min_clearance = np.inf
     p = ff.params
     hand_r = np.eye(3)
     hand_p = np.zeros(3)
@@ -94,6 +107,9 @@ def reach(
                 clear = cage.gamma(points) >= 1.0  # what the open hand leaves clear
                 if clear.any():
                     min_gamma = min(min_gamma, float(ff.hull(q).gamma(points[clear]).min()))
+        unseated = float(np.linalg.norm(x - ff.attractor)) > seated_distance
+        if finger_clearance is not None and step % every == 0 and unseated:
+            min_clearance = min(min_clearance, finger_clearance(x, hand_r.T @ obj_r[:, 2], q))
         v, w = out.hand_twist[:3], out.hand_twist[3:]
         hand_p = hand_p + hand_r @ v * dt
         hand_r = hand_r @ exp_so3(w * dt)
@@ -109,6 +125,7 @@ def reach(
         final_region=region,
         time_s=steps * dt,
         min_gamma_uncaged=float(min_gamma),
+        min_finger_clearance_unseated_m=float(min_clearance),
     )
 
 

@@ -7,7 +7,8 @@
   in between; clearance (an object of the robot's ``r_o`` at ``Γ = 1`` does not overlap the
   hand) at ``ε`` = 0, 0.25, 0.5, 0.75, 1 of Eq. (32).
 * The closing rule (``fingerflow.closing``): with the robot's ``Q_f``, the object is caged
-  before the fingers close, from every start of the ``verify`` sweep.
+  before the fingers close and the fingers touch it only once it is seated
+  (``robots.finger_clearance``), from every start of the ``verify`` sweep.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import mujoco
 import numpy as np
 import yourdfpy
 from fingerflow.robots.coverage import clearance, coverage
+from fingerflow.robots.finger_clearance import FingerClearance
 from fingerflow.robots.mujoco_model import build_model
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.spec import RobotSpec
@@ -147,13 +149,16 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
 
 
 def closing_rule(spec: RobotSpec, starts: int, seed: int) -> dict[str, Any]:
-    """The closing rule's check with the robot's own Finger Flow parameters."""
+    """The closing rule's check with the robot's own Finger Flow parameters and its fingers
+    (the object a sphere of its ``r_o``; ``fingerflow robot closing`` takes a cylinder)."""
     ff = FingerFlow(spec.finger_flow)
-    report = closing_check(ff, closing_starts(ff, starts, seed), seed)
+    fingers = FingerClearance(spec, spec.finger_flow.object_radius)
+    report = closing_check(ff, closing_starts(ff, starts, seed), seed, finger_clearance=fingers)
     return {
         "closing_finger_gain": list(report.finger_gain),
         "closing_starts": report.starts,
         "closing_reached": report.reached,
         "closing_entered_before_caged": report.entered,
+        "closing_touched_before_seated": report.touched,
         "closing_passed": report.passed,
     }

@@ -9,7 +9,8 @@ from typing import Any
 import numpy as np
 from fingerflow.robots.spec import available, load_spec
 
-from fingerflow.cli import add_command
+from fingerflow.cli import add_command, closing_arguments, closing_command
+from fingerflow.controller import FingerFlow
 
 
 def cmd_check(args: argparse.Namespace) -> dict[str, Any]:
@@ -22,6 +23,15 @@ def cmd_check(args: argparse.Namespace) -> dict[str, Any]:
     figures.update(hull_coverage(spec, rng, between=args.between))
     figures.update(closing_rule(spec, args.starts, 0 if args.seed is None else args.seed))
     return figures
+
+
+def cmd_closing(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.robots.finger_clearance import FingerClearance
+
+    spec = load_spec(args.name)
+    ff = FingerFlow.from_yaml(args.params) if args.params else FingerFlow(spec.finger_flow)
+    radius = ff.params.object_radius
+    return closing_command(ff, args, "fingerflow robot closing", lambda half: FingerClearance(spec, radius, half))
 
 
 def cmd_bench(args: argparse.Namespace) -> dict[str, Any]:
@@ -53,6 +63,14 @@ def register(sub: Any, bench: Any) -> None:
     p.add_argument("--between", type=int, default=10, help="finger configurations between cage and power grasp")
     p.add_argument("--seed", type=int, default=None)
     p.add_argument("--starts", type=int, default=100, help="starts of the closing rule's check (Q_f)")
+    p = add_command(
+        group,
+        "closing",
+        "the closing rule with this robot's fingers: caged before they close, touched only when seated",
+        cmd_closing,
+    )
+    p.add_argument("name", help="robot name or path of a robot.yaml")
+    closing_arguments(p)
     p = add_command(group, "bench", "mj_step with table and bottle; Pinocchio FK + Jacobian", cmd_bench, params=False)
     p.add_argument("name", help="robot name or path of a robot.yaml")
     p.add_argument("--steps", type=int, default=2000)

@@ -38,11 +38,12 @@ GAMMA_TOLERANCE = 1e-9
 @dataclass(frozen=True)
 class Primitive:
     """A sphere (size = (r,)), cylinder (size = (r, half length), axis z) or box (size =
-    half sides) at ``pose`` (4×4)."""
+    half sides) at ``pose`` (4×4), on the link ``link`` ("" when not a robot's)."""
 
     kind: str
     size: tuple[float, ...]
     pose: FloatArray
+    link: str = ""
 
     def area(self) -> float:
         if self.kind == "sphere":
@@ -92,13 +93,13 @@ class Primitive:
         return result
 
 
-def _primitive(geometry: coal.CollisionGeometry, pose: FloatArray, name: str) -> Primitive:
+def _primitive(geometry: coal.CollisionGeometry, pose: FloatArray, name: str, link: str) -> Primitive:
     if isinstance(geometry, coal.Sphere):
-        return Primitive("sphere", (float(geometry.radius),), pose)
+        return Primitive("sphere", (float(geometry.radius),), pose, link)
     if isinstance(geometry, coal.Cylinder):
-        return Primitive("cylinder", (float(geometry.radius), float(geometry.halfLength)), pose)
+        return Primitive("cylinder", (float(geometry.radius), float(geometry.halfLength)), pose, link)
     if isinstance(geometry, coal.Box):
-        return Primitive("box", tuple(float(v) for v in geometry.halfSide), pose)
+        return Primitive("box", tuple(float(v) for v in geometry.halfSide), pose, link)
     raise ValueError(
         f"collision geometry {name!r} of the hand is a {type(geometry).__name__}; coverage needs primitives"
     )
@@ -126,7 +127,7 @@ def hand_primitives(robot: PinocchioRobot, q_full: FloatArray) -> list[Primitive
     out = []
     for geom, (link, pose) in zip(robot.collision.geometryObjects, placements, strict=True):
         if link in links:
-            out.append(_primitive(geom.geometry, world_to_hand @ pose, geom.name))
+            out.append(_primitive(geom.geometry, world_to_hand @ pose, geom.name, link))
     if not out:
         raise ValueError(f"robot {robot.spec.name!r}: no collision geometry under link {robot.spec.palm_link!r}")
     return out

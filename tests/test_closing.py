@@ -75,3 +75,30 @@ def test_a_long_objects_axis_is_checked_and_the_rules_gain_for_it_passes() -> No
     assert not paper.passed and paper.entered > 0, paper
     # the centre alone misses what the axis shows
     assert closing_check(ff, starts, SEED).entered <= paper.entered
+
+
+def test_the_seated_rule_asks_the_fingers_only_while_the_object_is_out(neodavid_ff: FingerFlow) -> None:
+    starts = closing_starts(neodavid_ff, 3, SEED)
+    seen: list[float] = []
+
+    def far(centre: np.ndarray, axis: np.ndarray, q: np.ndarray) -> float:
+        seen.append(float(np.linalg.norm(centre - neodavid_ff.attractor)))
+        return 1.0
+
+    clear = closing_check(neodavid_ff, starts, SEED, finger_clearance=far)
+    plain = closing_check(neodavid_ff, starts, SEED)
+    assert seen and min(seen) > 0.01  # never once seated (tolerance 1 cm)
+    assert clear.touched == 0 and clear.min_finger_clearance_unseated_m == 1.0
+    assert (clear.reached, clear.entered, clear.passed) == (plain.reached, plain.entered, plain.passed)
+    assert plain.min_finger_clearance_unseated_m == np.inf
+
+    touching = closing_check(neodavid_ff, starts, SEED, finger_clearance=lambda c, a, q: -0.002)
+    assert touching.touched == 3 and not touching.passed and touching.failed_start == 0
+
+
+def test_a_check_that_stops_at_its_first_failure_runs_the_named_starts_first(neodavid_ff: FingerFlow) -> None:
+    starts = closing_starts(neodavid_ff, 4, SEED)
+    report = closing_check(
+        neodavid_ff, starts, SEED, finger_clearance=lambda c, a, q: -1.0, stop_at_failure=True, first=[2]
+    )
+    assert (report.run, report.failed_start, report.touched, report.passed) == (1, 2, 1, False)
