@@ -196,6 +196,7 @@ def closing_figures(report: Any) -> dict[str, Any]:
         "entered_before_caged": report.entered,
         "min_gamma_uncaged": report.min_gamma_uncaged,
         "touched_before_seated": report.touched,
+        "open_hand_touched": report.open_touched,
         "min_finger_clearance_unseated_m": (
             report.min_finger_clearance_unseated_m if np.isfinite(report.min_finger_clearance_unseated_m) else None
         ),

@@ -11,9 +11,12 @@ the object stands still, the fingers follow ``q_{f,r}(ε)``), from every start o
 * until it is caged (within ``r_o`` of ``x*``), the hull posed at the closing fingers never
   reaches its centre (``Γ ≥ 1``): the fingers never close over the object's path;
 * given the hand's real geometry (``finger_clearance``, a robot's package has it: ``fingerflow
-  robot closing``), the fingers touch the object only once it is *seated*, at ``x*`` within
-  ``tolerance``: the hull is the method's picture of the fingers, and where the real fingertips
-  reach past it they pinch an object that is caged but not yet seated. In closed loop on
+  robot closing``), the closing fingers touch the object only once it is *seated*, at ``x*``
+  within ``tolerance``: they overlap it by no more than the open hand would at the same pose
+  (plus ``TOUCH_TOLERANCE``). The hull is the method's picture of the fingers, and where the
+  real fingertips reach past it they pinch an object that is caged but not yet seated. Where
+  the open hand itself touches the object on its way in, the hull does not cover the hand
+  there; that is reported (``open_touched``) but is not ``Q_f``'s to fix. In closed loop on
   neoDavid every grasp that held was confirmed within 1.4 cm of ``x*`` and 19 of 20 that
   dropped 1.4-3.1 cm from it, held by the fingertips (docs/results.md).
 
@@ -45,14 +48,18 @@ from fingerflow.controller import FingerFlow
 from fingerflow.kinematic import FingerClearance, random_rotation, reach
 from fingerflow.verify import sample_starts
 
+TOUCH_TOLERANCE = 1e-4
+"""[m] Overlap the closing may add before it counts as a touch: ``ε`` never reaches 0, so
+far from ``x*`` the fingers differ from the open hand's by a sliver."""
+
 
 @dataclass(frozen=True)
 class ClosingReport:
     """The rule's check over ``starts`` starts (``run`` of them, fewer if it stopped at the
     first failure): how many reached ``x*``, how many had the closing hull reach the object
-    before it was caged (the smallest such ``Γ``), how many had the real fingers touch it
-    before it was seated (the deepest overlap [m]; ``inf`` when not checked), and the index
-    of the first start that failed."""
+    before it was caged (the smallest such ``Γ``), how many had the closing fingers touch it
+    before it was seated, how many the open hand (the smallest finger clearance [m] while
+    unseated; ``inf`` when not checked), and the index of the first start that failed."""
 
     finger_gain: tuple[float, float, float]
     starts: int
@@ -60,6 +67,7 @@ class ClosingReport:
     reached: int
     entered: int
     touched: int
+    open_touched: int
     min_gamma_uncaged: float
     min_finger_clearance_unseated_m: float
     failed_start: int | None
@@ -98,7 +106,7 @@ def closing_check(
     starts = np.asarray(starts, dtype=np.float64)
     rotations = [random_rotation(rng) for _ in starts]
     order = list(dict.fromkeys([*first, *range(len(starts))]))
-    reached = entered = touched = run = 0
+    reached = entered = touched = open_touched = run = 0
     lowest, clearance, failed_start = np.inf, np.inf, None
     for index in order:
         out = reach(
@@ -117,11 +125,12 @@ def closing_check(
         failed = [
             out.position_error_m > tolerance,
             out.min_gamma_uncaged < 1.0,
-            out.min_finger_clearance_unseated_m < 0.0,
+            out.closing_overlap_m > TOUCH_TOLERANCE,
         ]
         reached += int(not failed[0])
         entered += int(failed[1])
         touched += int(failed[2])
+        open_touched += int(out.open_overlap_m > 0.0)
         if out.min_gamma_uncaged < lowest:
             lowest = out.min_gamma_uncaged
         clearance = min(clearance, out.min_finger_clearance_unseated_m)
@@ -137,6 +146,7 @@ def closing_check(
         reached=reached,
         entered=entered,
         touched=touched,
+        open_touched=open_touched,
         min_gamma_uncaged=float(lowest),
         min_finger_clearance_unseated_m=float(clearance),
         failed_start=failed_start,

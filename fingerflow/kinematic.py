@@ -42,7 +42,10 @@ class ReachOutcome:
     step) while it was still outside the cage, farther than ``caged_distance`` from ``x*``
     (``Γ < 1``: the closing fingers' hull ran into the object on its way in), and the smallest
     distance between the real fingers and the object while it was farther than
-    ``seated_distance`` from ``x*`` (negative: the fingers closed on it before it was seated)."""
+    ``seated_distance`` from ``x*`` (negative: the fingers closed on it before it was seated):
+    of that overlap, the most that the closing added to what the open hand (the hand cage) has
+    at the same object pose, ``min(0, d(q)) - min(0, d(q_cage))``, and the most the open hand
+    had itself (the hull's coverage, which no ``Q_f`` changes) [m]."""
 
     position_error_m: float
     rotation_error_deg: float
@@ -51,6 +54,8 @@ class ReachOutcome:
     time_s: float
     min_gamma_uncaged: float = float("inf")
     min_finger_clearance_unseated_m: float = float("inf")
+    closing_overlap_m: float = 0.0
+    open_overlap_m: float = 0.0
 
 
 def reach(
@@ -85,6 +90,7 @@ def reach(
     caged = ff.params.object_radius if caged_distance is None else caged_distance
     follow = 1.0 if finger_time_constant == 0.0 else min(1.0, dt / finger_time_constant)
     min_gamma = min_clearance = np.inf
+    closing_overlap = open_overlap = 0.0
     p = ff.params
     hand_r = np.eye(3)
     hand_p = np.zeros(3)
@@ -109,7 +115,13 @@ def reach(
                     min_gamma = min(min_gamma, float(ff.hull(q).gamma(points[clear]).min()))
         unseated = float(np.linalg.norm(x - ff.attractor)) > seated_distance
         if finger_clearance is not None and step % every == 0 and unseated:
-            min_clearance = min(min_clearance, finger_clearance(x, hand_r.T @ obj_r[:, 2], q))
+            axis = hand_r.T @ obj_r[:, 2]
+            clearance = finger_clearance(x, axis, q)
+            min_clearance = min(min_clearance, clearance)
+            if clearance < 0.0:
+                open_hand = min(0.0, finger_clearance(x, axis, p.hand_cage))
+                closing_overlap = max(closing_overlap, open_hand - clearance)
+                open_overlap = max(open_overlap, -open_hand)
         v, w = out.hand_twist[:3], out.hand_twist[3:]
         hand_p = hand_p + hand_r @ v * dt
         hand_r = hand_r @ exp_so3(w * dt)
@@ -126,6 +138,8 @@ def reach(
         time_s=steps * dt,
         min_gamma_uncaged=float(min_gamma),
         min_finger_clearance_unseated_m=float(min_clearance),
+        closing_overlap_m=float(closing_overlap),
+        open_overlap_m=float(open_overlap),
     )
 
 

@@ -213,6 +213,36 @@ class Plant:
         out[:3, 3] = self.data.xpos[body]
         return out
 
+    def _free_dof_of(self, body: str) -> int:
+        joint = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, f"{body}_free")
+        if joint < 0:
+            raise ValueError(f"body {body!r} has no free joint {body}_free in the plant")
+        return int(self.model.jnt_dofadr[joint])
+
+    def body_velocity(self, body: str = "bottle") -> FloatArray:
+        """The linear velocity [m/s] (world) of a free body's joint (its origin)."""
+        d = self._free_dof_of(body)
+        out: FloatArray = self.data.qvel[d : d + 3].copy()
+        return out
+
+    def push(self, velocity: FloatArray, body: str = "bottle") -> None:
+        """Add ``velocity`` [m/s] (world) to a free body's linear velocity."""
+        d = self._free_dof_of(body)
+        self.data.qvel[d : d + 3] += as_array("velocity", velocity, (3,))
+
+    def release(self, equality: str = "hold") -> None:
+        """Switch off a named equality constraint (the holder's weld on the bottle)."""
+        self.data.eq_active[self.model.equality(equality).id] = 0
+
+    def move_mocap(self, body: str, target: FloatArray, max_step: float) -> None:
+        """Move a mocap body (the holder) toward ``target`` (world) [m] by at most
+        ``max_step`` [m] per axis."""
+        m = int(self.model.body(body).mocapid[0])
+        if m < 0:
+            raise ValueError(f"body {body!r} is not a mocap body")
+        current = self.data.mocap_pos[m]
+        self.data.mocap_pos[m] = current + np.clip(np.asarray(target) - current, -max_step, max_step)
+
     def sees(self, body: str, frame: str = "camera") -> bool:
         """Whether the line of sight from a frame (the head camera) to a body's centre meets
         that body first (``mj_ray`` over all geoms but the camera's own)."""

@@ -284,8 +284,7 @@ def run_trial(
     carrier.reset(setup.q_arm, spec.home_fingers)
     sequence = carrier.sequence
     bottle_id = plant.model.body("bottle").id
-    dof = plant.model.jnt_dofadr[plant.model.joint("bottle_free").id]
-    plant.data.qvel[dof : dof + 3] = setup.bottle_velocity
+    plant.push(setup.bottle_velocity)  # from rest
     tracker = Tracker(scenario.tracker, rng, occluded=lambda: not plant.sees("bottle"))
     per_tick = round(1.0 / (scenario.controller.rate_hz * plant.timestep))
     dt = per_tick * plant.timestep
@@ -306,12 +305,11 @@ def run_trial(
         k: [] for k in ("t", "q", "object", "hand", "x", "twist", "phase", "closing", "engaged", "touching")
     }
     next_record, end = 0.0, scenario.duration
-    holder = 0
     hold_pos = np.array(setup.scene.bottle.position) if setup.scene.bottle else np.zeros(3)
     while plant.time < end - 1e-9:
         t = plant.time
         truth = plant.body_pose("bottle")
-        speed = float(np.linalg.norm(plant.data.qvel[dof : dof + 3]))
+        speed = float(np.linalg.norm(plant.body_velocity()))
         peak_speed = max(peak_speed, speed)
         tracker.observe(t, to_camera @ truth)
         estimate = tracker.estimate(t)
@@ -367,16 +365,15 @@ def run_trial(
             end = min(end, t) + scenario.sequence.pour_time + 1e-6
         if scenario.kind == "handover":
             if confirmed_at is not None and not released and t >= confirmed_at + scenario.setup["release_delay"]:
-                plant.data.eq_active[0] = 0
+                plant.release("hold")
                 released = True
             while path and path[0][0] <= t:
                 hold_pos = path.pop(0)[1]
-            current = plant.data.mocap_pos[holder]
-            plant.data.mocap_pos[holder] = current + np.clip(hold_pos - current, -0.3 * dt, 0.3 * dt)
+            plant.move_mocap("holder", hold_pos, 0.3 * dt)
         while pushes and pushes[0][0] <= t:  # a push due while the bottle is at its top speed is skipped
             kick = pushes.pop(0)[1]
             if speed < scenario.setup.get("max_speed", 1.0):
-                plant.data.qvel[dof : dof + 3] += kick
+                plant.push(kick)
         if scenario.kind in ("tabletop", "roly_poly") and truth[2, 2] < math.cos(math.radians(60)):
             fell = True
         if observer is not None:

@@ -3,6 +3,7 @@ Checked on starts of a seed the rule's gain for neoDavid was not chosen on (it w
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
@@ -92,13 +93,23 @@ def test_the_seated_rule_asks_the_fingers_only_while_the_object_is_out(neodavid_
     assert (clear.reached, clear.entered, clear.passed) == (plain.reached, plain.entered, plain.passed)
     assert plain.min_finger_clearance_unseated_m == np.inf
 
-    touching = closing_check(neodavid_ff, starts, SEED, finger_clearance=lambda c, a, q: -0.002)
-    assert touching.touched == 3 and not touching.passed and touching.failed_start == 0
+    # the open hand overlaps it alike: the hull's coverage, not the closing's doing
+    open_hand = closing_check(neodavid_ff, starts, SEED, finger_clearance=lambda c, a, q: -0.002)
+    assert (open_hand.touched, open_hand.open_touched, open_hand.passed) == (0, 3, plain.passed)
+    touching = closing_check(neodavid_ff, starts, SEED, finger_clearance=_closing_touches(neodavid_ff))
+    assert touching.touched == 3 and touching.open_touched == 0 and not touching.passed
+    assert touching.failed_start == 0
+
+
+def _closing_touches(ff: FingerFlow) -> Callable[[np.ndarray, np.ndarray, np.ndarray], float]:
+    """Fingers that overlap the object by 1 cm as soon as they leave the hand cage."""
+    cage = ff.params.hand_cage
+    return lambda c, a, q: 0.0 if np.array_equal(q, cage) else -0.01
 
 
 def test_a_check_that_stops_at_its_first_failure_runs_the_named_starts_first(neodavid_ff: FingerFlow) -> None:
     starts = closing_starts(neodavid_ff, 4, SEED)
     report = closing_check(
-        neodavid_ff, starts, SEED, finger_clearance=lambda c, a, q: -1.0, stop_at_failure=True, first=[2]
+        neodavid_ff, starts, SEED, finger_clearance=_closing_touches(neodavid_ff), stop_at_failure=True, first=[2]
     )
     assert (report.run, report.failed_start, report.touched, report.passed) == (1, 2, 1, False)

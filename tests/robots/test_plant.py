@@ -104,3 +104,24 @@ def _hold_in_power_grasp(spec: RobotSpec, seconds: float) -> tuple[float, float]
 def test_a_bottle_in_the_power_grasp_stays_near_the_attractor(neodavid: RobotSpec) -> None:
     placed, worst = _hold_in_power_grasp(neodavid, 5.0)
     assert worst < 0.01, (placed, worst)
+
+
+def test_a_task_moves_the_scene_by_name(spec: RobotSpec) -> None:
+    """The holder's weld released, the holder moved, the bottle pushed: by name, whatever
+    else the model holds (a floating hand adds its own weld and mocap target)."""
+    bottle = Bottle(position=(0.6, 0.0, 0.4))
+    for mount in ("arm", "floating"):
+        plant = Plant(spec.with_plant(mount=mount), Scene(bottle=bottle, holder=True))
+        hold = plant.model.equality("hold").id
+        assert plant.data.eq_active[hold] == 1
+        plant.release("hold")
+        assert plant.data.eq_active[hold] == 0 and plant.data.eq_active.sum() == plant.model.neq - 1
+        holder = plant.model.body("holder").mocapid[0]
+        start = plant.data.mocap_pos[holder].copy()
+        plant.move_mocap("holder", start + np.array([1.0, -1.0, 0.0]), 0.01)
+        assert np.allclose(plant.data.mocap_pos[holder] - start, [0.01, -0.01, 0.0])
+        before = plant.body_velocity("bottle")
+        plant.push(np.array([0.1, 0.0, 0.2]))
+        assert np.allclose(plant.body_velocity("bottle") - before, [0.1, 0.0, 0.2])
+    with pytest.raises(ValueError, match="table"):
+        plant.push(np.zeros(3), "table")
