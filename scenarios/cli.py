@@ -89,7 +89,8 @@ def cmd_study(args: argparse.Namespace) -> dict[str, Any]:
         raise SystemExit(f"fingerflow study: --trials must be >= 1, got {args.trials}")
     engine = _engine(args, "fingerflow study")
     out = Path(args.out) if args.out else Path("results") / f"study_{args.name}"
-    return run_study(args.name, out, args.trials, args.seed, progress=not args.no_progress, engine=engine)
+    cells = None if args.cells is None else [c.strip() for c in args.cells.split(",") if c.strip()]
+    return run_study(args.name, out, args.trials, args.seed, progress=not args.no_progress, engine=engine, cells=cells)
 
 
 def _add_engine(p: Any) -> None:
@@ -137,4 +138,5 @@ def register(sub: Any, bench: Any) -> None:
     p.add_argument("--seed", type=int, default=0)
     _add_engine(p)
     p.add_argument("--out", default=None, help="output folder (default: results/study_NAME)")
+    p.add_argument("--cells", default=None, help="run only these cells (comma-separated), in the file's order")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")

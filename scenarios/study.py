@@ -27,7 +27,8 @@ import copy
 import json
 import sys
 import time
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -253,14 +254,22 @@ def run_study(
     workers: int = 1,
     progress: bool = True,
     engine: Engine | None = None,
+    cells: Sequence[str] | None = None,
 ) -> dict[str, Any]:
-    """Run (or resume) every cell of a study into ``out/<cell>``; return each cell's
+    """Run (or resume) every cell of a study (or the named ``cells``, in the file's order,
+    each compared with the one before it among them) into ``out/<cell>``; return each cell's
     figures beside the paper's, and write them to ``out/study.json`` and ``out/study.md``
     with a Fig. 28-style scatter of every cell (``out/outcomes.png``). A cell's ``wall_s``
     is this call's time on it (a resumed cell counts only the trials run now)."""
     if name not in STUDIES:
         raise ValueError(f"study must be one of {list(STUDIES)}, got {name!r}")
     study = load_study(STUDIES[name], trials, seed)
+    if cells is not None:
+        names = [c.name for c in study.cells]
+        unknown = [c for c in cells if c not in names]
+        if unknown or not cells:
+            raise ValueError(f"--cells: study {name!r} has the cells {names}, got {list(cells)}")
+        study = replace(study, cells=tuple(c for c in study.cells if c.name in cells))
     figures: dict[str, Any] = {"study": name, "title": study.title, "seed": seed, "trials_per_cell": study.trials}
     all_rows: dict[str, list[dict[str, Any]]] = {}
     for cell in study.cells:
