@@ -117,7 +117,7 @@ def closing_command(
 ) -> dict[str, Any]:
     """The closing rule's check (or ``--choose``) of ``ff`` with the arguments of
     :func:`closing_arguments`; ``finger_clearance(half_length)`` gives a robot's real fingers
-    for the seated rule (``fingerflow robot closing``)."""
+    (``fingerflow robot closing``)."""
     from fingerflow.cage import cylinder_half_length
     from fingerflow.closing import choose_finger_gain, closing_check, closing_starts
 
@@ -125,14 +125,21 @@ def closing_command(
         raise SystemExit(f"{command}: --starts must be >= 1, got {args.starts}")
     if args.object_height < 0.0:
         raise SystemExit(f"{command}: --object-height must be >= 0 [m], got {args.object_height}")
+    if args.caged_distance is not None and not args.caged_distance > 0.0:
+        raise SystemExit(f"{command}: --caged-distance must be > 0 [m], got {args.caged_distance}")
     half_length = cylinder_half_length(args.object_height, ff.params.object_radius)
     clearance = None if finger_clearance is None else finger_clearance(half_length)
     starts = closing_starts(ff, args.starts, args.seed)
+    options: dict[str, Any] = {
+        "half_length": half_length,
+        "finger_clearance": clearance,
+        "caged_distance": args.caged_distance,
+    }
     if not args.choose:
-        report = closing_check(ff, starts, args.seed, half_length=half_length, finger_clearance=clearance)
+        report = closing_check(ff, starts, args.seed, **options)
         return closing_figures(report)
     try:
-        gain, reports = choose_finger_gain(ff, starts, args.seed, half_length=half_length, finger_clearance=clearance)
+        gain, reports = choose_finger_gain(ff, starts, args.seed, **options)
     except ValueError as error:
         raise SystemExit(f"{command}: {error}") from error
     out: dict[str, Any] = {"chosen_finger_gain": [float(g) for g in gain]}
@@ -149,6 +156,9 @@ def closing_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--choose", action="store_true", help="try the paper's Q_f, then larger gains")
     p.add_argument(
         "--object-height", type=float, default=0.0, help="a cylinder's height h [m]: check its axis, not its centre"
+    )
+    p.add_argument(
+        "--caged-distance", type=float, default=None, help="how near x* the object counts as caged [m] (default r_o)"
     )
 
 
@@ -195,10 +205,10 @@ def closing_figures(report: Any) -> dict[str, Any]:
         "reached": report.reached,
         "entered_before_caged": report.entered,
         "min_gamma_uncaged": report.min_gamma_uncaged,
-        "touched_before_seated": report.touched,
+        "touched_before_caged": report.touched,
         "open_hand_touched": report.open_touched,
-        "min_finger_clearance_unseated_m": (
-            report.min_finger_clearance_unseated_m if np.isfinite(report.min_finger_clearance_unseated_m) else None
+        "min_finger_clearance_uncaged_m": (
+            report.min_finger_clearance_uncaged_m if np.isfinite(report.min_finger_clearance_uncaged_m) else None
         ),
         "failed_start": report.failed_start,
         "passed": report.passed,

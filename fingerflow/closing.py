@@ -8,17 +8,20 @@ the object stands still, the fingers follow ``q_{f,r}(ε)``), from every start o
 ``verify`` sweep (:func:`fingerflow.verify.sample_starts`, the hand cage's hull),
 
 * the object reaches ``x*`` (within ``tolerance``), and
-* until it is caged (within ``r_o`` of ``x*``), the hull posed at the closing fingers never
-  reaches its centre (``Γ ≥ 1``): the fingers never close over the object's path;
+* until it is caged (within ``caged_distance`` of ``x*``, default ``r_o``), the hull posed at
+  the closing fingers never reaches its centre (``Γ ≥ 1``): the fingers never close over the
+  object's path;
 * given the hand's real geometry (``finger_clearance``, a robot's package has it: ``fingerflow
-  robot closing``), the closing fingers touch the object only once it is *seated*, at ``x*``
-  within ``tolerance``: they overlap it by no more than the open hand would at the same pose
-  (plus ``TOUCH_TOLERANCE``). The hull is the method's picture of the fingers, and where the
-  real fingertips reach past it they pinch an object that is caged but not yet seated. Where
-  the open hand itself touches the object on its way in, the hull does not cover the hand
-  there; that is reported (``open_touched``) but is not ``Q_f``'s to fix. In closed loop on
+  robot closing``), until it is caged the closing fingers do not touch the object either:
+  they overlap it by no more than the open hand would at the same pose (plus
+  ``TOUCH_TOLERANCE``). The hull is the method's picture of the fingers, and where the real
+  fingertips reach past it they pinch the object before it is in the cage. Where the open
+  hand itself touches the object on its way in, the hull does not cover the hand there; that
+  is reported (``open_touched``) but is not ``Q_f``'s to fix. In closed loop on
   neoDavid every grasp that held was confirmed within 1.4 cm of ``x*`` and 19 of 20 that
-  dropped 1.4-3.1 cm from it, held by the fingertips (docs/results.md).
+  dropped 1.4-3.1 cm from it, held by the fingertips (docs/results.md). A stricter cage (1 cm)
+  picks a gain so steep that the fingers stay a quarter open where the object really rests,
+  4-6 mm from ``x*`` on the palm, and the grasp never confirms (docs/results.md).
 
 A long object (``half_length > 0``, a cylinder of height ``h`` has ``h/2 - r_o``) is taken as
 the capsule of :mod:`fingerflow.cage`: the hull must reach no point of its axis, not only the
@@ -58,8 +61,8 @@ class ClosingReport:
     """The rule's check over ``starts`` starts (``run`` of them, fewer if it stopped at the
     first failure): how many reached ``x*``, how many had the closing hull reach the object
     before it was caged (the smallest such ``Γ``), how many had the closing fingers touch it
-    before it was seated, how many the open hand (the smallest finger clearance [m] while
-    unseated; ``inf`` when not checked), and the index of the first start that failed."""
+    before it was caged, how many the open hand (the smallest finger clearance [m] while
+    uncaged; ``inf`` when not checked), and the index of the first start that failed."""
 
     finger_gain: tuple[float, float, float]
     starts: int
@@ -69,7 +72,7 @@ class ClosingReport:
     touched: int
     open_touched: int
     min_gamma_uncaged: float
-    min_finger_clearance_unseated_m: float
+    min_finger_clearance_uncaged_m: float
     failed_start: int | None
 
     @property
@@ -94,10 +97,12 @@ def closing_check(
     finger_clearance: FingerClearance | None = None,
     stop_at_failure: bool = False,
     first: Sequence[int] = (),
+    caged_distance: float | None = None,
 ) -> ClosingReport:
     """Run the rule's check from every row of ``starts`` (object centres in ``{H}`` [m], each
     with a random orientation from ``seed``); fingers follow ``q_{f,r}`` with the given lag [s]
-    (``0``: exactly); ``finger_clearance`` adds the seated rule; ``stop_at_failure`` ends the
+    (``0``: exactly); ``finger_clearance`` adds the real fingers; ``caged_distance`` [m]
+    (default ``r_o``) is how near ``x*`` the object counts as caged; ``stop_at_failure`` ends the
     check at the first start that fails; the starts indexed by ``first`` run first (each start
     keeps its orientation). The loop runs at the controller's rate (``dt`` = 1 ms, as every
     shipped scenario): at 2 ms its own discretisation lets a start near the hull cross ``Γ = 1`` by
@@ -119,7 +124,7 @@ def closing_check(
             finger_time_constant=finger_time_constant,
             half_length=half_length,
             finger_clearance=finger_clearance,
-            seated_distance=tolerance,
+            caged_distance=caged_distance,
         )
         run += 1
         failed = [
@@ -133,7 +138,7 @@ def closing_check(
         open_touched += int(out.open_overlap_m > 0.0)
         if out.min_gamma_uncaged < lowest:
             lowest = out.min_gamma_uncaged
-        clearance = min(clearance, out.min_finger_clearance_unseated_m)
+        clearance = min(clearance, out.min_finger_clearance_uncaged_m)
         if any(failed) and failed_start is None:
             failed_start = index
             if stop_at_failure:
@@ -148,7 +153,7 @@ def closing_check(
         touched=touched,
         open_touched=open_touched,
         min_gamma_uncaged=float(lowest),
-        min_finger_clearance_unseated_m=float(clearance),
+        min_finger_clearance_uncaged_m=float(clearance),
         failed_start=failed_start,
     )
 
@@ -176,6 +181,7 @@ def choose_finger_gain(
     finger_time_constant: float = 0.05,
     half_length: float = 0.0,
     finger_clearance: FingerClearance | None = None,
+    caged_distance: float | None = None,
 ) -> tuple[FloatArray, list[ClosingReport]]:
     """The first of :func:`finger_gain_candidates` (from the controller's own ``Q_f``) that
     passes :func:`closing_check` from ``starts``, with the report of every gain tried (a
@@ -193,6 +199,7 @@ def choose_finger_gain(
             finger_clearance=finger_clearance,
             stop_at_failure=True,
             first=failed,
+            caged_distance=caged_distance,
         )
         reports.append(report)
         if report.passed:

@@ -41,8 +41,8 @@ class ReachOutcome:
     the smallest ``Γ`` the object's centre met (on the hull posed at the fingers of each
     step) while it was still outside the cage, farther than ``caged_distance`` from ``x*``
     (``Γ < 1``: the closing fingers' hull ran into the object on its way in), and the smallest
-    distance between the real fingers and the object while it was farther than
-    ``seated_distance`` from ``x*`` (negative: the fingers closed on it before it was seated):
+    distance between the real fingers and the object while it was still outside the cage
+    (negative: the fingers closed on it before it was caged):
     of that overlap, the most that the closing added to what the open hand (the hand cage) has
     at the same object pose, ``min(0, d(q)) - min(0, d(q_cage))``, and the most the open hand
     had itself (the hull's coverage, which no ``Q_f`` changes) [m]."""
@@ -53,7 +53,7 @@ class ReachOutcome:
     final_region: Region
     time_s: float
     min_gamma_uncaged: float = float("inf")
-    min_finger_clearance_unseated_m: float = float("inf")
+    min_finger_clearance_uncaged_m: float = float("inf")
     closing_overlap_m: float = 0.0
     open_overlap_m: float = 0.0
 
@@ -69,7 +69,6 @@ def reach(
     caged_distance: float | None = None,
     half_length: float = 0.0,
     finger_clearance: FingerClearance | None = None,
-    seated_distance: float = 0.01,
 ) -> ReachOutcome:
     """Run the loop from an object pose given in the initial hand frame ``{H}`` (the world).
 
@@ -83,7 +82,7 @@ def reach(
             ``Γ`` of the closing fingers' hull at the segment's points that the hand cage's
             hull leaves clear: what the closing, not the open hand, runs into.
         finger_clearance: the hand's real fingers against the object; taken every 5 ms
-            while the object is farther than ``seated_distance`` [m] from ``x*``.
+            while the object is outside the cage.
     """
     if finger_time_constant < 0.0 or not np.isfinite(finger_time_constant):
         raise ValueError(f"finger_time_constant must be a finite number >= 0, got {finger_time_constant!r}")
@@ -105,17 +104,16 @@ def reach(
         x = hand_r.T @ (obj_p - hand_p)
         out = ff.step(x, hand_r.T @ obj_r, q)
         region = out.region
-        if float(np.linalg.norm(x - ff.attractor)) > caged:
+        uncaged = float(np.linalg.norm(x - ff.attractor)) > caged
+        axis = hand_r.T @ obj_r[:, 2]
+        if uncaged:
             min_gamma = min(min_gamma, out.gamma)
             if cage is not None and step % every == 0:
-                axis = hand_r.T @ obj_r[:, 2]
                 points = axis_points(x, axis, half_length, p.object_radius / 4.0)
                 clear = cage.gamma(points) >= 1.0  # what the open hand leaves clear
                 if clear.any():
                     min_gamma = min(min_gamma, float(ff.hull(q).gamma(points[clear]).min()))
-        unseated = float(np.linalg.norm(x - ff.attractor)) > seated_distance
-        if finger_clearance is not None and step % every == 0 and unseated:
-            axis = hand_r.T @ obj_r[:, 2]
+        if finger_clearance is not None and step % every == 0 and uncaged:
             clearance = finger_clearance(x, axis, q)
             min_clearance = min(min_clearance, clearance)
             if clearance < 0.0:
@@ -137,7 +135,7 @@ def reach(
         final_region=region,
         time_s=steps * dt,
         min_gamma_uncaged=float(min_gamma),
-        min_finger_clearance_unseated_m=float(min_clearance),
+        min_finger_clearance_uncaged_m=float(min_clearance),
         closing_overlap_m=float(closing_overlap),
         open_overlap_m=float(open_overlap),
     )

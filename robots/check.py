@@ -7,7 +7,7 @@
   in between; clearance (an object of the robot's ``r_o`` at ``Γ = 1`` does not overlap the
   hand) at ``ε`` = 0, 0.25, 0.5, 0.75, 1 of Eq. (32).
 * The closing rule (``fingerflow.closing``): with the robot's ``Q_f``, the object is caged
-  before the fingers close and the fingers touch it only once it is seated
+  before the fingers close, hull and real fingers alike
   (``robots.finger_clearance``), from every start of the ``verify`` sweep.
 """
 
@@ -159,6 +159,6 @@ def closing_rule(spec: RobotSpec, starts: int, seed: int) -> dict[str, Any]:
         "closing_starts": report.starts,
         "closing_reached": report.reached,
         "closing_entered_before_caged": report.entered,
-        "closing_touched_before_seated": report.touched,
+        "closing_touched_before_caged": report.touched,
         "closing_passed": report.passed,
     }

@@ -66,7 +66,7 @@ def register(sub: Any, bench: Any) -> None:
     p = add_command(
         group,
         "closing",
-        "the closing rule with this robot's fingers: caged before they close, touched only when seated",
+        "the closing rule with this robot's fingers: caged before they close, by the hull and the real fingers",
         cmd_closing,
     )
     p.add_argument("name", help="robot name or path of a robot.yaml")

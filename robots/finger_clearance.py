@@ -1,9 +1,9 @@
-"""The hand's real fingers against the object: the seated rule's geometry.
+"""The hand's real fingers against the object: the closing rule's geometry.
 
-The closing rule (:mod:`fingerflow.closing`) asks that the fingers touch the object only once
-it is seated at ``x*``. The method sees the fingers through its hull; this module gives the
-robot's own collision geometry (the primitives of every link below the palm, the palm itself
-left out: the object rests on it when seated) at a finger configuration, posed in ``{H}`` with
+The closing rule (:mod:`fingerflow.closing`) asks that the closing fingers not touch the
+object before it is caged. The method sees the fingers through its hull; this module gives
+the robot's own collision geometry (the primitives of every link below the palm, the palm
+itself left out: the object rests on it in the grasp) at a finger configuration, posed in ``{H}`` with
 the arm at home, and the object as the capsule of radius ``r_o`` about the segment
 ``c + s a``, ``|s| ≤ L`` (a cylinder of height ``h`` has ``L = h/2 - r_o``; ``L = 0`` is the
 paper's sphere). The clearance is

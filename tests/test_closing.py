@@ -78,7 +78,7 @@ def test_a_long_objects_axis_is_checked_and_the_rules_gain_for_it_passes() -> No
     assert closing_check(ff, starts, SEED).entered <= paper.entered
 
 
-def test_the_seated_rule_asks_the_fingers_only_while_the_object_is_out(neodavid_ff: FingerFlow) -> None:
+def test_the_real_fingers_are_asked_only_while_the_object_is_out_of_the_cage(neodavid_ff: FingerFlow) -> None:
     starts = closing_starts(neodavid_ff, 3, SEED)
     seen: list[float] = []
 
@@ -88,10 +88,13 @@ def test_the_seated_rule_asks_the_fingers_only_while_the_object_is_out(neodavid_
 
     clear = closing_check(neodavid_ff, starts, SEED, finger_clearance=far)
     plain = closing_check(neodavid_ff, starts, SEED)
-    assert seen and min(seen) > 0.01  # never once seated (tolerance 1 cm)
-    assert clear.touched == 0 and clear.min_finger_clearance_unseated_m == 1.0
+    assert seen and min(seen) > neodavid_ff.params.object_radius  # never once caged (within r_o)
+    assert clear.touched == 0 and clear.min_finger_clearance_uncaged_m == 1.0
     assert (clear.reached, clear.entered, clear.passed) == (plain.reached, plain.entered, plain.passed)
-    assert plain.min_finger_clearance_unseated_m == np.inf
+    assert plain.min_finger_clearance_uncaged_m == np.inf
+    seen.clear()
+    closing_check(neodavid_ff, starts[:1], SEED, finger_clearance=far, caged_distance=0.01)
+    assert 0.01 < min(seen) < neodavid_ff.params.object_radius  # a stricter cage
 
     # the open hand overlaps it alike: the hull's coverage, not the closing's doing
     open_hand = closing_check(neodavid_ff, starts, SEED, finger_clearance=lambda c, a, q: -0.002)

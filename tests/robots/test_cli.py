@@ -16,7 +16,7 @@ def test_robot_check_prints_the_figures_as_json(capsys: pytest.CaptureFixture[st
     assert figures["fk_max_error_m"] < 1e-6
     assert figures["closing_finger_gain"] == [80.0, 1.0, 260.0] and figures["closing_starts"] == 4
     assert isinstance(figures["closing_passed"], bool) and 0 <= figures["closing_reached"] <= 4
-    assert 0 <= figures["closing_touched_before_seated"] <= 4
+    assert 0 <= figures["closing_touched_before_caged"] <= 4
 
 
 def test_robot_bench_and_list(capsys: pytest.CaptureFixture[str]) -> None:
@@ -36,7 +36,7 @@ def test_an_unknown_robot_is_a_clear_error(capsys: pytest.CaptureFixture[str]) -
 def test_robot_closing_adds_the_real_fingers(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["robot", "closing", "neodavid", "--starts", "2", "--seed", "3", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
-    assert figures["starts"] == figures["run"] == 2 and 0 <= figures["touched_before_seated"] <= 2
-    assert isinstance(figures["min_finger_clearance_unseated_m"], float)
+    assert figures["starts"] == figures["run"] == 2 and 0 <= figures["touched_before_caged"] <= 2
+    assert isinstance(figures["min_finger_clearance_uncaged_m"], float)
     with pytest.raises(SystemExit, match="fingerflow robot closing: --object-height"):
         main(["robot", "closing", "neodavid", "--object-height", "-1"])

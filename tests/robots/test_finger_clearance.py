@@ -1,4 +1,4 @@
-"""The seated rule's geometry: the real fingers against a capsule, the palm left out."""
+"""The closing rule's real fingers: their distance to a capsule, the palm left out."""
 
 from __future__ import annotations
 
