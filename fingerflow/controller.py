@@ -140,7 +140,15 @@ class FingerFlow:
         if p.object_extent == "capsule":
             hull, axis = self.hull(q), rotation[:, 2]
             corrected, _ = extent_flow(
-                hull, x, axis, p.object_half_length, np.array(flow), p.object_radius, p.flow.barrier
+                hull,
+                x,
+                axis,
+                p.object_half_length,
+                np.array(flow),
+                p.object_radius,
+                p.flow.barrier,
+                spin=np.array(self.angular_velocity(rotation)),
+                compensated=p.compensate_rotation,
             )
             flow = (float(corrected[0]), float(corrected[1]), float(corrected[2]))
         twist, saturated, epsilon, targets = self.references(x, rotation, flow, object_twist)
@@ -155,6 +163,18 @@ class FingerFlow:
             closing=epsilon,
             saturated=saturated,
         )
+
+    def angular_velocity(self, object_rotation: FloatArray) -> tuple[float, float, float]:
+        """``ω`` [rad/s] of Eq. (20) in ``{H}``, before the speed limit: the axial vector of
+        ``ᴴR_O (ᴴR_d)ᵀ G`` (``G`` the orientation gain), toward the nearest of the cylinder's
+        desired orientations with ``object_symmetry: axis``."""
+        p = self.params
+        if p.object_symmetry == "axis":
+            rd_g = nearest_desired_rotation(object_rotation, p.desired_rotation).T @ self._g
+        else:
+            rd_g = self._rd_g
+        (_, e01, e02), (e10, _, e12), (e20, e21, _) = (np.asarray(object_rotation) @ rd_g).tolist()
+        return 0.5 * (e21 - e12), 0.5 * (e02 - e20), 0.5 * (e10 - e01)
 
     def references(
         self,
@@ -171,12 +191,7 @@ class FingerFlow:
         """
         p = self.params
         x1, x2, x3 = (float(v) for v in object_position)
-        if p.object_symmetry == "axis":  # the nearest of the cylinder's desired orientations
-            rd_g = nearest_desired_rotation(object_rotation, p.desired_rotation).T @ self._g
-        else:
-            rd_g = self._rd_g
-        (_, e01, e02), (e10, _, e12), (e20, e21, _) = (object_rotation @ rd_g).tolist()
-        w1, w2, w3 = 0.5 * (e21 - e12), 0.5 * (e02 - e20), 0.5 * (e10 - e01)  # Eq. (20)
+        w1, w2, w3 = self.angular_velocity(object_rotation)
         v1, v2, v3 = -float(object_flow[0]), -float(object_flow[1]), -float(object_flow[2])
         if p.compensate_rotation:  # v - ω × x
             v1 -= w2 * x3 - w3 * x2

@@ -10,24 +10,29 @@ about the segment ``c + s a``, ``|s| ≤ L`` (``a`` the object's axis in ``{H}``
    (the centre's own circle is the paper's flow's) and their ``Γ_j`` on the hull inflated by
    ``r_o`` (Eq. (A.13)); to first order each lies ``d_j = (Γ_j - 1)/|∇Γ_j|`` outside the boundary;
 2. every point within a skin of width ``b`` (``r_o``) of the boundary keeps the inward part
-   of the flow along the hull's outward normal ``n_j`` at ``p_j`` only in proportion
-   ``1 - w_j``, ``w_j = clip((b - d_j) / (b - δ), 0, 1)``, none of it within the margin ``δ``
-   (the flow's ``barrier``, 1 mm) of the boundary:
+   of its velocity ``u_j = f + e_j`` along the hull's outward normal ``n_j`` at ``p_j`` only
+   in proportion ``1 - w_j``, ``w_j = clip((b - d_j) / (b - δ), 0, 1)``, none of it within the
+   margin ``δ`` (the flow's ``barrier``, 1 mm) of the boundary:
 
-       f = argmin |f - f_t(c)|  subject to  n_j·f ≥ (1 - w_j) min(0, f_t(c)·n_j)  for every j,
+       f = argmin |f - f_t(c)|  subject to  n_j·(f + e_j) ≥ (1 - w_j) min(0, n_j·(f_t(c) + e_j))
 
-   solved by cyclic projection onto the half-spaces (exact for one active point, where it is
-   ``f_t - w min(0, f_t·n) n``); ``f`` is then rescaled to the speed of ``f_t(c)``, so the
-   object slides along the hull instead of slowing down. On the boundary (``Γ_j = 1``) no
+   for every ``j``, solved by cyclic projection onto the half-spaces (exact for one active
+   point without spin, where it is ``f_t - w min(0, f_t·n) n``); ``f`` is then rescaled to the
+   speed of ``f_t(c)``, so the object slides along the hull instead of slowing down, and
+   projected once more onto the half-spaces with a floor above 0 (a spin pushing a point in,
+   which the rescaling could undo). On the boundary (``Γ_j = 1``) no
    point of the axis moves into the hull (O2 for the capsule, checked by ``fingerflow
    verify`` with ``object_extent: capsule``). All points at once, not only the one of
    smallest ``Γ``: where two neighbours lie in a crease of the hull, holding one out alone
    lets the flow push the other in (a sweep start of the capsule cell went to ``Γ = 0.0004``
    so, the two points taking turns as the critical one every 6 ms).
 
-The object translates rigidly in ``{H}`` under the flow, so the velocity of ``p_k`` is the
-centre's. Where the centre is the closest point, or the axis is far from the hull, the flow
-is the paper's.
+The object moves rigidly in ``{H}``: its centre by ``f`` (the hand's ``v = -f - ω × x``,
+Eq. (19) with the rotation compensated), an axis point by ``f + e_j``, ``e_j = -ω × (p_j - c)``
+with the hand's ``ω`` of Eq. (20) (``e_j = 0`` where no spin is given, as in ``verify``, which
+holds the object at ``ᴴR_d``). The rotation swings the ends: in closed loop a bottle's end
+10 cm out moved 8 cm/s at the first touch while the centre came in at 10-40 cm/s. Where the
+centre is the closest point, or the axis is far from the hull, the flow is the paper's.
 """
 
 from __future__ import annotations
@@ -63,11 +68,22 @@ def extent_flow(
     flow: FloatArray,
     skin: float,
     margin: float,
+    spin: FloatArray | None = None,
+    compensated: bool = True,
 ) -> tuple[FloatArray, float]:
     """The centre's flow ``flow`` (3,) [m/s] corrected at the capsule's axis points in the skin
-    ``b`` (margin ``δ``) [m]; returns it and the axis' smallest ``Γ`` (``inf`` without axis points)."""
+    ``b`` (margin ``δ``) [m], the hand turning at ``spin`` (3,) [rad/s]; returns it and the
+    axis' smallest ``Γ`` (``inf`` without axis points)."""
     corrected, gamma = extent_flow_batch(
-        hull, centre[None], axis[None], half_length, np.asarray(flow)[None], skin, margin
+        hull,
+        centre[None],
+        axis[None],
+        half_length,
+        np.asarray(flow)[None],
+        skin,
+        margin,
+        spins=None if spin is None else np.asarray(spin, dtype=float)[None],
+        compensated=compensated,
     )
     return corrected[0], float(gamma[0])
 
@@ -81,16 +97,21 @@ def extent_flow_batch(
     skin: float,
     margin: float,
     passes: int = PROJECTION_PASSES,
+    spins: FloatArray | None = None,
+    compensated: bool = True,
 ) -> tuple[FloatArray, FloatArray]:
     """:func:`extent_flow` for N objects: centres, axes, flows (N, 3); returns the corrected
     flows (N, 3) [m/s] and each object's smallest axis ``Γ`` (N,) (``inf`` without axis points).
-    ``passes`` sweeps of cyclic projection over the points in the skin."""
+    ``passes`` sweeps of cyclic projection over the points in the skin. ``spins`` (N, 3), the
+    hand's angular velocity ``ω`` [rad/s] in ``{H}``, adds each point's drift ``d_j``
+    (``-ω × (p_j - c)``, or ``-ω × p_j`` when ``v`` does not compensate the rotation)."""
     f = np.array(flows, dtype=float)
     n = len(f)
     s = axis_offsets(half_length, hull.object_radius)
     if not s.size:
         return f, np.full(n, math.inf)
-    points = np.asarray(centres, dtype=float)[:, None, :] + s[None, :, None] * np.asarray(axes, dtype=float)[:, None, :]
+    centre = np.asarray(centres, dtype=float)
+    points = centre[:, None, :] + s[None, :, None] * np.asarray(axes, dtype=float)[:, None, :]
     mer, prof, near = hull.nearest(points.reshape(-1, 3))
     gammas = near.gamma.reshape(n, len(s))
     distance = (near.gamma - 1.0) / np.maximum(near.slope, 1e-12)
@@ -99,24 +120,40 @@ def extent_flow_batch(
     if active.size:
         row = active // len(s)
         normal = hull.surface_normal(rows_of(mer, active), rows_of(prof, active), rows_of(near, active))
+        drift = np.zeros((len(active), 3))
+        if spins is not None:
+            lever = points.reshape(-1, 3)[active] - (centre[row] if compensated else 0.0)
+            drift = -np.cross(np.asarray(spins, dtype=float)[row], lever)
         rows, group = np.unique(row, return_inverse=True)
         slot = active % len(s)  # each object's points, padded to (objects, points)
         normals = np.zeros((len(rows), len(s), 3))
         floors = np.full((len(rows), len(s)), -np.inf)
         normals[group, slot] = normal
-        floors[group, slot] = (1.0 - weight[active]) * np.minimum(np.einsum("ij,ij->i", f[row], normal), 0.0)
-        g = f[rows]
-        speed = np.linalg.norm(g, axis=1)
-        for _ in range(passes):
-            moved = False
-            for j in np.unique(slot):
-                short = np.minimum(np.einsum("ij,ij->i", g, normals[:, j]) - floors[:, j], 0.0)
-                if short.any():
-                    g -= short[:, None] * normals[:, j]
-                    moved = True
-            if not moved:
-                break
+        along = np.einsum("ij,ij->i", drift, normal)
+        floors[group, slot] = (1.0 - weight[active]) * np.minimum(
+            np.einsum("ij,ij->i", f[row], normal) + along, 0.0
+        ) - along
+        slots = np.unique(slot)
+
+        def project(g: FloatArray, lowest: float = -np.inf) -> FloatArray:
+            """Cyclic projection onto the half-spaces whose floor is above ``lowest``."""
+            floor = np.where(floors > lowest, floors, -np.inf)
+            for _ in range(passes):
+                moved = False
+                for j in slots:
+                    short = np.minimum(np.einsum("ij,ij->i", g, normals[:, j]) - floor[:, j], 0.0)
+                    if short.any():
+                        g = g - short[:, None] * normals[:, j]
+                        moved = True
+                if not moved:
+                    break
+            return g
+
+        speed = np.linalg.norm(f[rows], axis=1)
+        g = project(f[rows].copy())
         norm = np.linalg.norm(g, axis=1)
         scale = np.where(norm > 0.0, speed / np.where(norm > 0.0, norm, 1.0), 1.0)
-        f[rows] = g * scale[:, None]
+        # the rescaled flow back inside the half-spaces that ask for an outward motion (a
+        # spin pushing a point in): there rescaling may undo the projection
+        f[rows] = project(g * scale[:, None], lowest=0.0)
     return f, gammas.min(axis=1)

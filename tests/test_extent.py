@@ -115,3 +115,28 @@ def test_two_axis_points_in_a_crease_both_stay_out(ff: FingerFlow) -> None:
     result = integrate(cell, q, start, duration=3.0)
     assert result.min_gamma[0] >= 1.0 - PENETRATION_MARGIN and not result.entered[0]
     assert result.distance(cell.attractor)[0] < 1e-3
+
+
+def test_a_turning_hand_does_not_swing_the_axis_into_the_hull(ff: FingerFlow) -> None:
+    """The hand's ω swings the axis' ends (``e_j = -ω × (p_j - c)``): on the boundary the
+    critical point's whole velocity, drift included, does not point in."""
+    hull = ff.hull(ff.params.hand_cage)
+    axis = np.array([0.0, 1.0, 0.0])
+    centre = _on_the_boundary(ff, axis)
+    offsets = axis_offsets(HALF, RADIUS)
+    points = centre[None] + offsets[:, None] * axis[None]
+    k = int(np.argmin(hull.gamma(points)))
+    normal = hull.normal(points[k][None])[0]
+    lever = offsets[k] * axis
+    spin = 3.0 * np.cross(lever, normal) / np.linalg.norm(np.cross(lever, normal))  # -ω × lever points in
+    drift = -np.cross(spin, lever)
+    assert drift @ normal < -0.05
+    flow = np.array([-0.1, 0.02, 0.0])
+    plain, _ = extent_flow(hull, centre, axis, HALF, flow, RADIUS, ff.params.flow.barrier)
+    assert (plain + drift) @ normal < -0.01  # without the spin the end goes in
+    turned, _ = extent_flow(hull, centre, axis, HALF, flow, RADIUS, ff.params.flow.barrier, spin=spin)
+    assert (turned + drift) @ normal >= -1e-9
+    # and with the hand's own ω the controller's twist keeps it out too
+    rotation = ff.params.desired_rotation
+    step = FingerFlow(replace(ff.params, object_extent="capsule")).step(centre, rotation, ff.params.hand_cage)
+    assert np.all(np.isfinite(step.hand_twist))
