@@ -9,7 +9,8 @@ about the segment ``c + s a``, ``|s| ≤ L`` (``a`` the object's axis in ``{H}``
 1. the axis points ``p_j`` (at most ``r_o / 2`` apart) farther than ``r_o`` from the centre
    (the centre's own circle is the paper's flow's) and their ``Γ_j`` on the hull inflated by
    ``r_o`` (Eq. (A.13)); to first order each lies ``d_j = (Γ_j - 1)/|∇Γ_j|`` outside the boundary;
-2. every point within a skin of width ``b`` (``r_o``) of the boundary keeps the inward part
+2. every point within a skin of width ``b`` (``r_o``) of the boundary, the centre ``p_0 = c``
+   among them (the correction for the ends must not push it in), keeps the inward part
    of its velocity ``u_j = f + e_j`` along the hull's outward normal ``n_j`` at ``p_j`` only
    in proportion ``1 - w_j``, ``w_j = clip((b - d_j) / (b - δ), 0, 1)``, none of it within the
    margin ``δ`` (the flow's ``barrier``, 1 mm) of the boundary:
@@ -107,13 +108,14 @@ def extent_flow_batch(
     (``-ω × (p_j - c)``, or ``-ω × p_j`` when ``v`` does not compensate the rotation)."""
     f = np.array(flows, dtype=float)
     n = len(f)
-    s = axis_offsets(half_length, hull.object_radius)
-    if not s.size:
+    axial = axis_offsets(half_length, hull.object_radius)
+    if not axial.size:
         return f, np.full(n, math.inf)
+    s = np.concatenate([[0.0], axial])  # the centre too: correcting for the ends must not push it in
     centre = np.asarray(centres, dtype=float)
     points = centre[:, None, :] + s[None, :, None] * np.asarray(axes, dtype=float)[:, None, :]
     mer, prof, near = hull.nearest(points.reshape(-1, 3))
-    gammas = near.gamma.reshape(n, len(s))
+    gammas = near.gamma.reshape(n, len(s))[:, 1:]
     distance = (near.gamma - 1.0) / np.maximum(near.slope, 1e-12)
     weight = np.clip((skin - distance) / max(skin - margin, 1e-12), 0.0, 1.0)
     active = np.flatnonzero(weight > 0.0)  # flat indices of (object, point) in the skin
