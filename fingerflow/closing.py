@@ -7,7 +7,7 @@ kinematic closed loop (:func:`fingerflow.kinematic.reach`: the hand follows the 
 the object stands still, the fingers follow ``q_{f,r}(ε)``), from every start of the
 ``verify`` sweep (:func:`fingerflow.verify.sample_starts`, the hand cage's hull),
 
-* the object reaches ``x*`` (within ``tolerance``), and
+* the object reaches ``x*`` (within ``tolerance``);
 * until it is caged (within ``caged_distance`` of ``x*``, default ``r_o``), the hull posed at
   the closing fingers never reaches its centre (``Γ ≥ 1``): the fingers never close over the
   object's path;
@@ -29,8 +29,9 @@ centre. Table D.9's ``Q_f`` on neoDavid with the 20 cm roly-poly fails this alon
 normal too: the thumb and index tips pinch the bottle 4 cm above ``x*`` (``ε ≈ 0.66``).
 
 :func:`choose_finger_gain` applies the rule: the controller's own ``Q_f`` (the paper's) if it
-passes, else the smallest palm-plane gain ``diag(k q_1, k q_1, q_3)``, ``k = 2, 4, 8, ...``,
-that does. The palm-plane gains are taken equal because the hull is a surface of revolution
+passes, else the first of :func:`finger_gain_candidates` that does: the palm-plane gains
+``diag(k q_1, k q_1, q_3)``, ``k = 2, 4, ..., 64``, then the same with ``q_3`` doubled, up to
+64 times. The palm-plane gains are taken equal because the hull is a surface of revolution
 about ``x3`` and the flow acts in the object's own meridian plane: an object comes in along
 any meridian, so the cage must stay open alike in all of them (Table D.9's ``q_2 = 1`` closes
 the fingers on an object 30 cm off to the side along ``x2``: ``ε = 0.91``).

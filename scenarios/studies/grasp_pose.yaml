@@ -11,13 +11,13 @@
 # - clearance_rule: the hull inflated by r_o (a Minkowski sum: at Γ = 1 the object clears
 #   the finger, `fingerflow robot check`'s clearance) instead of Eq. (A.13)'s r_o/2;
 # - capsule: the object's extent (object_extent: capsule, fingerflow/extent.py);
-# - seated_rule: Q_f by the closing rule with the hand's real fingers (`fingerflow robot closing
-#   neodavid --params FILE --object-height 0.2 --starts 30 --choose`, FILE = the cell above's
-#   Finger Flow with Table D.9's Q_f): the fingers touch the bottle only once it is within 1 cm
-#   of x*; diag(5120, 5120, 260) lets them touch it from 30 of 30 starts, diag(2560, 2560,
-#   16640) from none;
+# - finger_rule: Q_f by the closing rule with the hand's real fingers (`fingerflow robot
+#   closing neodavid --params FILE --object-height 0.2 --starts 30 --choose`, FILE = the cell
+#   above's Finger Flow with Table D.9's Q_f): until the bottle is caged (within r_o of x*)
+#   the closing fingers' collision geometry does not touch it; diag(5120, 5120, 260) lets them
+#   from the first start tried, diag(2560, 2560, 1040) from none of 30;
 # - still: the roly-poly given no initial push (the ladder's "object not pushed").
-title: "Floating hand: the grasp pose, closing, clearance and seated rules and the object's extent, one at a time"
+title: "Floating hand: the grasp pose, closing, clearance and finger rules and the object's extent, one at a time"
 scenario: roly_poly
 trials: 100
 overrides:
@@ -47,16 +47,16 @@ cells:
           finger_gain: [5120.0, 5120.0, 260.0]
           object_extent: capsule
     hull: {inflation: 1.0}
-  seated_rule:
-    overrides: &seated
+  finger_rule:
+    overrides: &fingers
       controller:
         finger_flow:
           desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846, 0.32361557711818467], angle_deg: 96.7177134641804}
-          finger_gain: [2560.0, 2560.0, 16640.0]
+          finger_gain: [2560.0, 2560.0, 1040.0]
           object_extent: capsule
     hull: {inflation: 1.0}
   still:
     overrides:
-      <<: *seated
+      <<: *fingers
       setup: {initial_speed: [0.0, 0.0]}
     hull: {inflation: 1.0}

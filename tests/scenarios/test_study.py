@@ -169,7 +169,7 @@ def test_the_ladder_runs_its_rungs_on_the_same_starts(tmp_path: Path, capsys: py
 
 
 def test_the_grasp_pose_study_adds_one_rule_per_cell(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    cells = ["paper_pose", "rule_pose", "closing_rule", "clearance_rule", "capsule", "seated_rule", "still"]
+    cells = ["paper_pose", "rule_pose", "closing_rule", "clearance_rule", "capsule", "finger_rule", "still"]
     study = load_study(STUDIES["grasp_pose"])
     assert [c.name for c in study.cells] == cells
     ff = {c.name: c.scenario.controller.finger_flow for c in study.cells}
@@ -177,10 +177,10 @@ def test_the_grasp_pose_study_adds_one_rule_per_cell(tmp_path: Path, capsys: pyt
     assert ff["closing_rule"].finger_gain.tolist() == [5120.0, 5120.0, 260.0]
     assert (ff["closing_rule"].hull.inflation, ff["clearance_rule"].hull.inflation) == (0.5, 1.0)
     assert (ff["clearance_rule"].object_extent, ff["capsule"].object_extent) == ("point", "capsule")
-    assert ff["seated_rule"].finger_gain.tolist() == ff["still"].finger_gain.tolist() == [2560.0, 2560.0, 16640.0]
+    assert ff["finger_rule"].finger_gain.tolist() == ff["still"].finger_gain.tolist() == [2560.0, 2560.0, 1040.0]
     assert all(c.scenario.robot.plant.mount == "floating" and c.scenario.tracker.perfect for c in study.cells)
-    figures = _study("grasp_pose", tmp_path, 1, capsys, "--workers", "2", "--cells", "capsule,seated_rule")
-    assert [name for name in cells if name in figures] == ["capsule", "seated_rule"]
-    assert figures["seated_rule"]["vs_previous"]["cell"] == "capsule" and figures["capsule"]["trials"] == 1
+    figures = _study("grasp_pose", tmp_path, 1, capsys, "--workers", "2", "--cells", "capsule,finger_rule")
+    assert [name for name in cells if name in figures] == ["capsule", "finger_rule"]
+    assert figures["finger_rule"]["vs_previous"]["cell"] == "capsule" and figures["capsule"]["trials"] == 1
     with pytest.raises(ValueError, match=r"--cells: study 'grasp_pose' has the cells \['paper_pose'"):
         run_study("grasp_pose", tmp_path, cells=["seated"])
