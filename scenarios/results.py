@@ -40,16 +40,26 @@ class ResultsFile:
             self._load()
 
     def _load(self) -> None:
+        """Read the rows. Only a last line cut short by a kill (no newline) is dropped, and
+        cut from the file; any other line that is not a row is an error naming the file and
+        the line, and nothing is deleted."""
         text = self.path.read_bytes()
+        lines = text.splitlines(keepends=True)
         keep = 0
-        for line in text.splitlines(keepends=True):
+        for number, line in enumerate(lines, start=1):
             if not line.endswith(b"\n"):
                 break  # cut short by a kill: drop it
             try:
                 row = json.loads(line)
-            except json.JSONDecodeError:
-                break
-            self._rows.setdefault(int(row["trial"]), row)
+                trial = row["trial"]
+                if not isinstance(trial, int) or isinstance(trial, bool) or "outcome" not in row:
+                    raise KeyError("outcome" if isinstance(trial, int) else "trial")
+            except (json.JSONDecodeError, UnicodeDecodeError, KeyError, TypeError) as error:
+                raise ValueError(
+                    f"{self.path}: line {number} is not a results row ({type(error).__name__}: {error}); "
+                    "fix or remove that line (nothing was deleted)"
+                ) from error
+            self._rows.setdefault(trial, row)
             keep += len(line)
         if keep < len(text):
             with self.path.open("r+b") as file:

@@ -58,3 +58,26 @@ def test_mcnemar_exact_p_values() -> None:
     assert ten["p"] == pytest.approx(2 * (1 + 10) / 1024)
     with pytest.raises(ValueError, match="equal lengths"):
         mcnemar([True], [True, False])
+
+
+@pytest.mark.parametrize(
+    ("bad", "names"),
+    [
+        (b"not json\n", "JSONDecodeError"),
+        (b'{"outcome": "success"}\n', "trial"),
+        (b'{"trial": 7}\n', "outcome"),
+        (b'{"trial": "7", "outcome": "success"}\n', "trial"),
+    ],
+)
+def test_a_bad_line_in_the_middle_is_named_and_nothing_is_deleted(tmp_path: Path, bad: bytes, names: str) -> None:
+    path = tmp_path / "results.jsonl"
+    results = ResultsFile(path)
+    results.append({"trial": 0, "outcome": "success"})
+    with path.open("ab") as file:
+        file.write(bad)
+    results.append({"trial": 1, "outcome": "timeout"})  # a valid row after it
+    before = path.read_bytes()
+    message = rf"results.jsonl: line 2 is not a results row \(.*{names}.*nothing was deleted"
+    with pytest.raises(ValueError, match=message):
+        ResultsFile(path)
+    assert path.read_bytes() == before
