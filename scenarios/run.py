@@ -9,6 +9,7 @@ already there. The summary goes to ``<output>/summary.json``; trajectories to
 
 from __future__ import annotations
 
+import hashlib
 import json
 import sys
 import time
@@ -31,6 +32,54 @@ def _progress(done: int, total: int, started: float, stream: Any) -> None:
     stream.flush()
 
 
+def manifest(scenario: Scenario) -> dict[str, Any]:
+    """What a results folder holds a run of: the scenario's name, kind, seed, controller and
+    robot, and a fingerprint of every setting a row depends on (not the number of trials, not
+    the folder, not where the robot's files lie)."""
+    settings = [
+        scenario.name,
+        scenario.kind,
+        repr(scenario.seed),
+        repr(scenario.duration),
+        repr(scenario.controller),
+        repr(scenario.bottle),
+        repr(scenario.tracker),
+        repr(scenario.sequence),
+        json.dumps(scenario.setup, sort_keys=True, default=repr),
+        scenario.torque_source,
+        scenario.robot.name,
+        repr(scenario.robot.plant),
+    ]
+    return {
+        "scenario": scenario.name,
+        "kind": scenario.kind,
+        "seed": scenario.seed,
+        "controller": scenario.controller.kind,
+        "robot": scenario.robot.name,
+        "fingerprint": hashlib.sha256("\n".join(settings).encode()).hexdigest(),
+    }
+
+
+def claim_folder(scenario: Scenario) -> None:
+    """Write the folder's manifest, or check that its rows are this scenario's: a folder that
+    holds another run (another scenario, seed, controller or setting) is an error, so runs
+    never mix. A folder from before manifests is taken as it is."""
+    path = scenario.output / "run.json"
+    mine = manifest(scenario)
+    if path.exists():
+        theirs = json.loads(path.read_text())
+        if theirs != mine:
+            differ = [k for k in mine if theirs.get(k) != mine[k]]
+            raise ValueError(
+                f"{scenario.output}: holds a run of {theirs.get('scenario')!r} (seed {theirs.get('seed')}, "
+                f"controller {theirs.get('controller')}), not of {mine['scenario']!r} (seed {mine['seed']}, "
+                f"controller {mine['controller']}): {', '.join(differ)} differ; give another --out"
+            )
+        return
+    scenario.output.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(mine, indent=2, sort_keys=True) + "\n")
+
+
 def run_scenario(
     scenario: Scenario,
     workers: int = 1,
@@ -45,6 +94,7 @@ def run_scenario(
     a :class:`~fingerflow.scenarios.engine.DaskCluster` runs them on a cluster). An
     ``observer`` (the live viewer) sees every tick of every trial, so trials then run in
     this process, one after another."""
+    claim_folder(scenario)
     results = ResultsFile(scenario.output / "results.jsonl")
     pending = [k for k in range(scenario.trials) if k not in results.done]
     if pending:  # an impossible set-up (an object out of reach) fails here, before any trial

@@ -130,3 +130,20 @@ def test_grip_command_reports_every_gravity_direction(capsys: pytest.CaptureFixt
     figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert figures["robot"] == "neodavid" and 0 <= figures["held"] <= 4
     assert all(figures[g]["total_normal_force_n"] > 0 for g in ("axial", "out_of_palm", "into_palm", "across"))
+
+
+def test_a_folder_holding_another_run_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Issue 16, item 1: another scenario, seed or controller into the same --out never
+    resumes from the other run's rows; more trials of the same run do."""
+    out = tmp_path / "out"
+    roly = _scenario_file(tmp_path, "roly_poly", trials=1)
+    assert main(["run", str(roly), "--out", str(out), "--workers", "1", "--no-progress"]) == 0
+    before = (out / "results.jsonl").read_bytes()
+    tabletop = _scenario_file(tmp_path, "tabletop", trials=1)
+    for args in ([str(tabletop)], [str(roly), "--seed", "5"]):
+        assert main(["run", *args, "--out", str(out), "--workers", "1", "--no-progress"]) == 2
+        assert "holds a run of" in capsys.readouterr().err
+    assert (out / "results.jsonl").read_bytes() == before
+    assert json.loads((out / "run.json").read_text())["scenario"] == "roly_poly"
+    assert main(["run", str(roly), "--out", str(out), "--trials", "2", "--workers", "1", "--no-progress"]) == 0
+    assert ResultsFile(out / "results.jsonl").done == {0, 1}
