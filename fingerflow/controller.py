@@ -137,6 +137,7 @@ class FingerFlow:
             rotation = nearest_rotation(rotation)
         x1, x2, x3 = x.tolist()
         flow, region, gamma, eta, angle = point_flow(PointHull(p.hull, q.tolist(), p.object_radius), x1, x2, x3, p.flow)
+        angular = self.angular_velocity(rotation)  # Eq. (20), once per tick
         if p.object_extent == "capsule":
             hull, axis = self.hull(q), rotation[:, 2]
             corrected, _ = extent_flow(
@@ -147,11 +148,11 @@ class FingerFlow:
                 np.array(flow),
                 p.object_radius,
                 p.flow.barrier,
-                spin=np.array(self.angular_velocity(rotation)),
+                spin=np.array(angular),
                 compensated=p.compensate_rotation,
             )
             flow = (float(corrected[0]), float(corrected[1]), float(corrected[2]))
-        twist, saturated, epsilon, targets = self.references(x, rotation, flow, object_twist)
+        twist, saturated, epsilon, targets = self.references(x, rotation, flow, object_twist, angular)
         return StepResult(
             hand_twist=_frozen(twist),
             finger_targets=_frozen(targets),
@@ -182,16 +183,18 @@ class FingerFlow:
         object_rotation: FloatArray,
         object_flow: tuple[float, float, float] | FloatArray,
         object_twist: FloatArray | None = None,
+        angular: tuple[float, float, float] | None = None,
     ) -> tuple[FloatArray, bool, float, FloatArray]:
         """Hand and finger references for a given object flow ``f`` (Eq. (19)-(21), (32)-(33)):
         ``(twist, saturated, ε, q_{f,r})`` with ``v = -f`` (``- ω × x``), ``ω`` of Eq. (20).
 
         :meth:`step` calls it with the semi-tangent flow; a baseline (PBVS) with its own law.
-        Inputs are taken as already checked (``object_rotation`` a rotation).
+        Inputs are taken as already checked (``object_rotation`` a rotation); ``angular`` is
+        :meth:`angular_velocity`'s ``ω`` when the caller has it already.
         """
         p = self.params
         x1, x2, x3 = (float(v) for v in object_position)
-        w1, w2, w3 = self.angular_velocity(object_rotation)
+        w1, w2, w3 = self.angular_velocity(object_rotation) if angular is None else angular
         v1, v2, v3 = -float(object_flow[0]), -float(object_flow[1]), -float(object_flow[2])
         if p.compensate_rotation:  # v - ω × x
             v1 -= w2 * x3 - w3 * x2

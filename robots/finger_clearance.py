@@ -16,14 +16,12 @@ paper's sphere). The clearance is
 
 from __future__ import annotations
 
-import math
-
-import numpy as np
 from fingerflow.robots.coverage import Primitive, hand_primitives
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.spec import RobotSpec
 
 from fingerflow._checks import FloatArray
+from fingerflow.cage import axis_points
 
 
 class FingerClearance:
@@ -38,8 +36,7 @@ class FingerClearance:
         self.spec = spec
         self.robot = PinocchioRobot(spec)
         self.radius = float(object_radius)
-        n = max(1, math.ceil(half_length / (object_radius / 8.0)))
-        self.offsets: FloatArray = np.linspace(-half_length, half_length, 2 * n + 1)
+        self.half_length = float(half_length)
 
     def fingers(self, q_fingers: FloatArray) -> list[Primitive]:
         """The fingers' collision primitives at ``q_fingers`` [rad] in ``{H}`` (the palm's left out)."""
@@ -48,5 +45,5 @@ class FingerClearance:
         return [prim for prim in hand_primitives(self.robot, q) if prim.link != self.spec.palm_link]
 
     def __call__(self, centre: FloatArray, axis: FloatArray, q_fingers: FloatArray) -> float:
-        points = np.asarray(centre, dtype=float)[None] + self.offsets[:, None] * np.asarray(axis, dtype=float)[None]
+        points = axis_points(centre, axis, self.half_length, self.radius / 8.0)
         return min(float(prim.signed_distance(points).min()) for prim in self.fingers(q_fingers)) - self.radius
