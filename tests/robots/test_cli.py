@@ -40,3 +40,8 @@ def test_robot_closing_adds_the_real_fingers(capsys: pytest.CaptureFixture[str])
     assert isinstance(figures["min_finger_clearance_uncaged_m"], float)
     with pytest.raises(SystemExit, match="fingerflow robot closing: --object-height"):
         main(["robot", "closing", "neodavid", "--object-height", "-1"])
+
+
+def test_robot_closing_names_a_bad_cage() -> None:
+    with pytest.raises(SystemExit, match=r"fingerflow robot closing: --caged-distance must be > 0 \[m\], got -0.01"):
+        main(["robot", "closing", "neodavid", "--caged-distance", "-0.01"])
