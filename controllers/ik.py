@@ -20,8 +20,10 @@ direction outright (``s`` near 0: the hand would stall against it); below ``s_mi
 also solves the *soft* QP, translation weighted ``w_t = 10³`` instead of exact, and takes it
 if it makes more progress along ``v`` (mode ``soft``: the hand slides along the limit). If
 the solver fails, the command is damped least squares scaled into the limits (``fallback``).
-:meth:`DifferentialIK.solve` never raises: bad input gives a zero command (``bad_input``);
-every mode is counted in :attr:`DifferentialIK.counts`.
+:meth:`DifferentialIK.solve` never raises: bad input (anything but finite real numbers of the
+right shape) gives a zero command (``bad_input``); finite inputs of any magnitude are scaled
+into ``MAX_LINEAR``, ``MAX_ANGULAR``, ``MAX_POINT_DISTANCE`` first; the command always lies in
+the joint limits' box; every mode is counted in :attr:`DifferentialIK.counts`.
 """
 
 from __future__ import annotations
@@ -36,9 +38,15 @@ from fingerflow.controllers.params import IKParams
 from fingerflow.controllers.qp import QPSolver, make_solver
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 
-from fingerflow._checks import FloatArray
+from fingerflow._checks import FloatArray, as_array
 
 TRANSLATION_WEIGHT = 1e3  # w_t of the soft QP
+# Inputs beyond any arm's reach are scaled down in their direction before the QP, so that its
+# numbers stay well conditioned for any finite input: twists above these norms [m/s], [rad/s]
+# (far beyond any joint's velocity limit, so the command is the same), a point farther [m].
+MAX_LINEAR = 100.0
+MAX_ANGULAR = 100.0
+MAX_POINT_DISTANCE = 100.0
 SCALE_WEIGHT = 1e4  # w_s: the translation's scale s outweighs any orientation or posture cost
 
 
@@ -164,6 +172,21 @@ def _solve3(m: FloatArray, r: FloatArray) -> FloatArray | None:
     )
 
 
+def _bounded_twist(twist: FloatArray) -> FloatArray:
+    """``twist`` scaled down, direction kept, so that ``|v| <= MAX_LINEAR`` and ``|ω| <=
+    MAX_ANGULAR`` (computed without overflow for any finite input)."""
+    largest = float(np.abs(twist).max())
+    if largest <= 1.0:
+        return twist
+    unit = twist / largest
+    factor = min(
+        1.0,
+        MAX_LINEAR / (largest * math.hypot(*unit[:3]) or 1.0),
+        MAX_ANGULAR / (largest * math.hypot(*unit[3:]) or 1.0),
+    )
+    return twist * factor if factor < 1.0 else twist
+
+
 def scale_into(velocity: FloatArray, lower: FloatArray, upper: FloatArray) -> FloatArray:
     """The largest ``s ∈ [0, 1]`` times ``velocity`` inside the box (which holds 0)."""
     scale = 1.0
@@ -228,15 +251,22 @@ class DifferentialIK:
         ``v = -f - ω × x`` (``compensate_rotation``) that is ``ẋ = f`` whatever ``ω`` turns out.
         """
         n = self.n
-        q = np.asarray(q, dtype=np.float64)
-        twist = np.asarray(twist, dtype=np.float64)
-        bad = q.shape != (n,) or twist.shape != (6,) or not math.isfinite(float(q.sum() + twist.sum()))
-        if point is not None:
-            point = np.asarray(point, dtype=np.float64)
-            bad = bad or point.shape != (3,) or not math.isfinite(float(point.sum()))
-        if bad:
+        try:
+            q = as_array("q", q, (n,))
+            twist = as_array("twist", twist, (6,))
+            if point is not None:
+                point = as_array("point", point, (3,))
+        except ValueError:
             self.counts["bad_input"] += 1
             return IKResult(np.zeros(n), "bad_input", float("nan"), np.zeros((6, n)), np.zeros(6))
+        if float(np.abs(q).max()) > 1e300:  # so that the limits' box cannot overflow
+            q = np.clip(q, -1e300, 1e300)
+        twist = _bounded_twist(twist)
+        if point is not None:
+            size = float(np.abs(point).max())
+            if size > MAX_POINT_DISTANCE:  # same direction, at MAX_POINT_DISTANCE
+                unit = point / size
+                point = unit * (MAX_POINT_DISTANCE / float(np.linalg.norm(unit)))
         jac = self.arm.jacobian(q)
         if point is not None:  # the Jacobian and the target of the hand-fixed point at x
             x1, x2, x3 = point.tolist()
@@ -274,8 +304,11 @@ class DifferentialIK:
                 scale = progress / max(float(v @ v), 1e-300)
         if velocity is None or not np.isfinite(velocity).all():
             mode, scale = "fallback", float("nan")
-            damped = jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(6), twist)
-            velocity = scale_into(damped, lower, upper)
+            try:
+                damped = jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(6), twist)
+            except np.linalg.LinAlgError:
+                damped = np.zeros(n)
+            velocity = scale_into(damped, lower, upper) if np.isfinite(damped).all() else np.zeros(n)
         velocity = np.minimum(np.maximum(velocity, lower), upper)  # solver tolerances never cross a limit
         self.counts[mode] += 1
         return IKResult(velocity, mode, scale, jac, twist)

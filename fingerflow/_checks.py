@@ -16,16 +16,28 @@ def _describe(value: Any) -> str:
 
 
 def as_array(name: str, value: Any, shape: tuple[int | None, ...]) -> FloatArray:
-    """Return ``value`` as a finite float array of ``shape`` (``None`` matches any size).
+    """Return ``value`` as a finite real float array of ``shape`` (``None`` matches any size).
 
     Raises:
-        ValueError: naming ``name`` when the value is not numeric, has another shape,
-            or holds NaN or infinity.
+        ValueError: naming ``name`` when the value is not real numbers (text, booleans,
+            complex numbers, mappings, ragged lists, integers beyond the float range), has
+            another shape, or holds NaN or infinity (the message gives the first such element).
     """
-    try:
-        array = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as error:
-        raise ValueError(f"{name} must be numeric, got {_describe(value)}") from error
+    if isinstance(value, np.ndarray) and value.dtype == np.float64:
+        array = value
+    else:
+        try:
+            raw = np.asarray(value)
+            if raw.dtype.kind == "O":  # Python objects: only real numbers convert
+                if not all(
+                    isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) for v in raw.flat
+                ):
+                    raise TypeError("not real numbers")
+            elif raw.dtype.kind not in "iuf":
+                raise TypeError(f"{raw.dtype.name} values")
+            array = raw.astype(np.float64)
+        except (TypeError, ValueError, OverflowError) as error:
+            raise ValueError(f"{name} must be real numbers, got {_describe(value)} ({error})") from error
     if array.shape == shape and np.isfinite(array).all():  # the common case, fast
         return array
     if array.ndim != len(shape) or any(
@@ -33,9 +45,11 @@ def as_array(name: str, value: Any, shape: tuple[int | None, ...]) -> FloatArray
     ):
         expected = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
         raise ValueError(f"{name} must have shape {expected}, got shape {array.shape}")
-    if not np.isfinite(array).all():
-        raise ValueError(f"{name} must be finite, got {_describe(value)}")
-    return array
+    finite = np.isfinite(array)
+    if finite.all():
+        return array
+    first = tuple(int(i) for i in np.argwhere(~finite)[0])
+    raise ValueError(f"{name} must be finite, got {float(array[first])!r} at index {list(first)}")
 
 
 def positive(name: str, value: Any) -> float:
@@ -50,7 +64,10 @@ def finite(name: str, value: Any) -> float:
     """Return ``value`` as a finite float, else raise naming ``name``."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
         raise ValueError(f"{name} must be a number, got {_describe(value)}")
-    number = float(value)
+    try:
+        number = float(value)
+    except OverflowError:
+        raise ValueError(f"{name} must be finite, got an integer of {len(str(abs(int(value))))} digits") from None
     if not np.isfinite(number):
         raise ValueError(f"{name} must be finite, got {number!r}")
     return number

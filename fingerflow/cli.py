@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable, Sequence
 from importlib.metadata import entry_points
@@ -17,6 +18,29 @@ from fingerflow.controller import FingerFlow
 from fingerflow.kinematic import FingerClearance
 
 Command = Callable[[argparse.Namespace], dict[str, Any]]
+
+
+def number_flag(kind: type, minimum: float, maximum: float, what: str) -> Callable[[str], Any]:
+    def parse(text: str) -> Any:
+        try:
+            value = kind(text)
+        except (ValueError, OverflowError):
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}") from None
+        if not (minimum <= value <= maximum):  # also rejects nan
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+        return value
+
+    parse.__name__ = what  # argparse names the type in its messages
+    return parse
+
+
+# Types of the command-line flags: argparse then names the flag in its one-line error.
+count = number_flag(int, 1, 10**9, "a whole number in [1, 1e9]")
+seed = number_flag(int, 0, 2**63 - 1, "a whole number in [0, 2^63)")
+positive = number_flag(float, 1e-12, 1e9, "a number in (0, 1e9]")
+nonnegative = number_flag(float, 0.0, 1e9, "a number in [0, 1e9]")
+seconds = number_flag(float, 1e-3, 3600.0, "a time in [0.001, 3600] s")
+time_step = number_flag(float, 1e-6, 1.0, "a time step in [1e-6, 1] s")
 
 
 def _controller(args: argparse.Namespace) -> FingerFlow:
@@ -121,10 +145,6 @@ def closing_command(
     from fingerflow.cage import cylinder_half_length
     from fingerflow.closing import choose_finger_gain, closing_check, closing_starts
 
-    if args.starts < 1:
-        raise SystemExit(f"{command}: --starts must be >= 1, got {args.starts}")
-    if args.object_height < 0.0:
-        raise SystemExit(f"{command}: --object-height must be >= 0 [m], got {args.object_height}")
     if args.caged_distance is not None and not args.caged_distance > 0.0:
         raise SystemExit(f"{command}: --caged-distance must be > 0 [m], got {args.caged_distance}")
     half_length = cylinder_half_length(args.object_height, ff.params.object_radius)
@@ -151,14 +171,20 @@ def closing_command(
 
 def closing_arguments(p: argparse.ArgumentParser) -> None:
     """The arguments of the closing rule's commands."""
-    p.add_argument("--starts", type=int, default=100, help="starts of the verify sweep")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--starts", type=count, default=100, help="starts of the verify sweep")
+    p.add_argument("--seed", type=seed, default=0)
     p.add_argument("--choose", action="store_true", help="try the paper's Q_f, then larger gains")
     p.add_argument(
-        "--object-height", type=float, default=0.0, help="a cylinder's height h [m]: check its axis, not its centre"
+        "--object-height",
+        type=nonnegative,
+        default=0.0,
+        help="a cylinder's height h [m]: check its axis, not its centre",
     )
     p.add_argument(
-        "--caged-distance", type=float, default=None, help="how near x* the object counts as caged [m] (default r_o)"
+        "--caged-distance",
+        type=nonnegative,
+        default=None,
+        help="how near x* the object counts as caged [m] (default r_o)",
     )
 
 
@@ -219,6 +245,7 @@ def add_command(parent: Any, name: str, help_text: str, func: Command, params: b
     """Add a subcommand that prints figures: it gets ``--json`` (and ``--params``)."""
     p: argparse.ArgumentParser = parent.add_parser(name, help=help_text, description=help_text)
     p.add_argument("--json", action="store_true", help="end with one JSON line of the figures")
+    p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help="show the traceback of a failure")
     if params:
         p.add_argument("--params", help="Finger Flow parameter YAML (default: the paper's)")
     p.set_defaults(func=func)
@@ -240,6 +267,7 @@ def _plugins(sub: Any, bench: Any) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="fingerflow", description=__doc__)
+    parser.add_argument("--debug", action="store_true", help="show the traceback of a failure")
     sub = parser.add_subparsers(dest="command", required=True)
 
     def add(name: str, help_text: str, func: Command, parent: Any = sub) -> argparse.ArgumentParser:
@@ -247,21 +275,21 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench = sub.add_parser("bench", help="timing benchmarks").add_subparsers(dest="bench", required=True)
     p = add("step", "time ff.step, ff.object_flow and the batch flow", cmd_bench_step, bench)
-    p.add_argument("--repeats", type=int, default=5000)
-    p.add_argument("--batch", type=int, default=20000)
+    p.add_argument("--repeats", type=count, default=5000)
+    p.add_argument("--batch", type=count, default=20000)
 
     p = add("verify", "O1/O2 sweep: integrate the flow from random starts (Theorems 1-2)", cmd_verify)
-    p.add_argument("--configurations", type=int, default=20)
-    p.add_argument("--starts", type=int, default=2000)
-    p.add_argument("--seed", type=int, default=None)
-    p.add_argument("--dt", type=float, default=2e-3)
-    p.add_argument("--duration", type=float, default=10.0)
+    p.add_argument("--configurations", type=count, default=20)
+    p.add_argument("--starts", type=count, default=2000)
+    p.add_argument("--seed", type=seed, default=None)
+    p.add_argument("--dt", type=time_step, default=2e-3)
+    p.add_argument("--duration", type=seconds, default=10.0)
 
     p = add("reach", "kinematic closed loop: a free-flying hand grasps a stationary object", cmd_reach)
-    p.add_argument("--trials", type=int, default=20)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--duration", type=float, default=5.0)
-    p.add_argument("--finger-lag", type=float, default=0.05, help="finger time constant [s]")
+    p.add_argument("--trials", type=count, default=20)
+    p.add_argument("--seed", type=seed, default=0)
+    p.add_argument("--duration", type=seconds, default=5.0)
+    p.add_argument("--finger-lag", type=nonnegative, default=0.05, help="finger time constant [s] (0: exact)")
     p.add_argument("--cage", action="store_true", help="hold the fingers in the hand cage")
 
     p = add("closing", "the paper's rule for Q_f: the object is caged before the fingers close", cmd_closing)
@@ -270,22 +298,51 @@ def build_parser() -> argparse.ArgumentParser:
     p = add(
         "cage", "the grasp pose's rule: a cylinder held at x* with R_d fits the cage at every closing stage", cmd_cage
     )
-    p.add_argument("--object-height", type=float, required=True, help="the cylinder's height h [m] (its radius is r_o)")
+    p.add_argument(
+        "--object-height", type=nonnegative, required=True, help="the cylinder's height h [m] (its radius is r_o)"
+    )
     p.add_argument("--choose", action="store_true", help="if R_d fails, the spin about x3 with the largest clearance")
     _plugins(sub, bench)
     return parser
 
 
+def _one_line(error: BaseException) -> str:
+    """A failure as one line: an OS error names its file and cause, anything else its text."""
+    if isinstance(error, OSError) and error.filename is not None:
+        text = f"{error.filename}: {error.strerror or error}"
+    else:
+        text = str(error) or type(error).__name__
+    return " ".join(text.split())
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one command; a failure is one line on stderr (exit 2 for bad input or an OS
+    error, 1 for an internal error), with the traceback only under ``--debug`` (or the
+    environment variable ``FINGERFLOW_DEBUG=1``)."""
     args = build_parser().parse_args(argv)
+    debug = bool(getattr(args, "debug", False)) or os.environ.get("FINGERFLOW_DEBUG", "") not in ("", "0")
     if not hasattr(args, "func"):
         print(f"fingerflow: error: command {args.command!r} is unavailable (see fingerflow --help)", file=sys.stderr)
         return 2
     try:
         figures = args.func(args)
-    except (ConfigError, ValueError) as error:
-        print(f"fingerflow: error: {error}", file=sys.stderr)
+    except KeyboardInterrupt:
+        print("fingerflow: interrupted (finished trials are saved; rerun to resume)", file=sys.stderr)
+        return 130
+    except (ConfigError, ValueError, OSError) as error:
+        if debug:
+            raise
+        print(f"fingerflow: error: {_one_line(error)}", file=sys.stderr)
         return 2
+    except Exception as error:
+        if debug:
+            raise
+        print(
+            f"fingerflow: internal error: {type(error).__name__}: {_one_line(error)} (rerun with --debug for the "
+            "traceback, and please report it)",
+            file=sys.stderr,
+        )
+        return 1
     print(_table(figures))
     if args.json:
         print(json.dumps(figures))

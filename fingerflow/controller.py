@@ -34,6 +34,13 @@ from fingerflow.params import FingerFlowParams
 from fingerflow.point import PointHull, point_flow
 
 _EYE = np.eye(3)
+# An object farther than this from the hand [m] is taken at this distance in the same
+# direction: far from the hull the flow is the linear flow toward x*, which the speed limit
+# saturates anyway, and Γ (quadratic in the distance) stays finite for any finite input.
+FAR_DISTANCE = 1.0e3
+# The object's feed-forward twist is clipped to this per element [m/s, rad/s] (no tracker
+# reports more), so adding it can never overflow.
+MAX_OBJECT_TWIST = 1.0e6
 
 
 def _frozen(array: FloatArray) -> FloatArray:
@@ -127,15 +134,29 @@ class FingerFlow:
                 the nearest rotation.
             q_fingers: measured finger joints (n_finger_joints,) [rad].
             object_twist: optional ``χ_o`` (6,) [m/s, rad/s], the object's twist in ``{H}``,
-                added as feed-forward (Sec. 4.3.2).
+                added as feed-forward (Sec. 4.3.2), each element clipped to
+                ``MAX_OBJECT_TWIST``.
+
+        Any finite input gives a finite command within the speed limits: an object farther
+        than ``FAR_DISTANCE`` is taken at that distance in its direction. Raises
+        ``ValueError`` naming the argument for anything but finite real numbers of the right
+        shape (text, complex, ragged, NaN, integers beyond the float range).
         """
         p = self.params
         x = as_array("object_position", object_position, (3,))
         rotation = as_array("object_rotation", object_rotation, (3, 3))
         q = as_array("q_fingers", q_fingers, (p.hull.n_finger_joints,))
+        x1, x2, x3 = x.tolist()
+        largest = max(abs(x1), abs(x2), abs(x3))
+        if largest > FAR_DISTANCE:  # same direction, at FAR_DISTANCE (computed without overflow)
+            unit = x / largest
+            x = unit * (FAR_DISTANCE / float(np.linalg.norm(unit)))
+            x1, x2, x3 = x.tolist()
+        size = float(np.abs(rotation).max())
+        if size > 2.0:  # not a rotation: its scale off first, so the check cannot overflow
+            rotation = rotation / size
         if np.abs(rotation.T @ rotation - _EYE).max() > 1e-9:
             rotation = nearest_rotation(rotation)
-        x1, x2, x3 = x.tolist()
         flow, region, gamma, eta, angle = point_flow(PointHull(p.hull, q.tolist(), p.object_radius), x1, x2, x3, p.flow)
         angular = self.angular_velocity(rotation)  # Eq. (20), once per tick
         if p.object_extent == "capsule":
@@ -202,10 +223,11 @@ class FingerFlow:
             v3 -= w1 * x2 - w2 * x1
         twist = np.array([v1, v2, v3, w1, w2, w3])
         if object_twist is not None:
-            twist += as_array("object_twist", object_twist, (6,))
+            given = as_array("object_twist", object_twist, (6,))
+            twist += np.clip(given, -MAX_OBJECT_TWIST, MAX_OBJECT_TWIST)
         # one factor for the whole twist keeps the object's relative motion along f_t
-        linear_norm = math.sqrt(twist[0] ** 2 + twist[1] ** 2 + twist[2] ** 2)
-        angular_norm = math.sqrt(twist[3] ** 2 + twist[4] ** 2 + twist[5] ** 2)
+        linear_norm = math.hypot(twist[0], twist[1], twist[2])
+        angular_norm = math.hypot(twist[3], twist[4], twist[5])
         scale = min(1.0, p.max_linear_speed / max(linear_norm, 1e-300), p.max_angular_speed / max(angular_norm, 1e-300))
         saturated = scale < 1.0
         if saturated:

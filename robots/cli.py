@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from fingerflow.robots.spec import available, load_spec
 
+from fingerflow import cli
 from fingerflow.cli import add_command, closing_arguments, closing_command
 from fingerflow.controller import FingerFlow
 
@@ -59,10 +60,10 @@ def register(sub: Any, bench: Any) -> None:
         params=False,
     )
     p.add_argument("name", help=f"robot name ({', '.join(available())}) or path of a robot.yaml")
-    p.add_argument("--configurations", type=int, default=1000, help="random configurations for the kinematics")
-    p.add_argument("--between", type=int, default=10, help="finger configurations between cage and power grasp")
-    p.add_argument("--seed", type=int, default=None)
-    p.add_argument("--starts", type=int, default=100, help="starts of the closing rule's check (Q_f)")
+    p.add_argument("--configurations", type=cli.count, default=1000, help="random configurations for the kinematics")
+    p.add_argument("--between", type=cli.count, default=10, help="finger configurations between cage and power grasp")
+    p.add_argument("--seed", type=cli.seed, default=None)
+    p.add_argument("--starts", type=cli.count, default=100, help="starts of the closing rule's check (Q_f)")
     p = add_command(
         group,
         "closing",
@@ -73,7 +74,7 @@ def register(sub: Any, bench: Any) -> None:
     closing_arguments(p)
     p = add_command(group, "bench", "mj_step with table and bottle; Pinocchio FK + Jacobian", cmd_bench, params=False)
     p.add_argument("name", help="robot name or path of a robot.yaml")
-    p.add_argument("--steps", type=int, default=2000)
-    p.add_argument("--calls", type=int, default=2000)
-    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--steps", type=cli.count, default=2000)
+    p.add_argument("--calls", type=cli.count, default=2000)
+    p.add_argument("--repeats", type=cli.count, default=5)
     add_command(group, "list", "the robots under robots/", cmd_list, params=False)

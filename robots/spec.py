@@ -315,7 +315,7 @@ def spec_from_dict(data: Any, base: Path) -> RobotSpec:
     fr, sr, si = pads.vector("friction", 3), pads.vector("solref", 2), pads.vector("solimp", 5)
     pads.done()
     plant = PlantSettings(
-        timestep=plant_f.number("timestep", minimum=0.0, exclusive=True, maximum=0.01),
+        timestep=plant_f.number("timestep", minimum=1e-5, maximum=0.01),  # 100 Hz .. 100 kHz
         arm_servo=servos["arm_servo"],
         finger_servo=servos["finger_servo"],
         pads=PadContact(

@@ -8,10 +8,12 @@ import os
 from pathlib import Path
 from typing import Any
 
+from fingerflow import cli
 from fingerflow.cli import add_command
 
 # the studies are the files in scenarios/studies/ (read here without importing the simulation)
 STUDY_NAMES = tuple(sorted(p.stem for p in (Path(__file__).resolve().parent / "studies").glob("*.yaml")))
+SCENARIO_NAMES = tuple(sorted(p.stem for p in Path(__file__).resolve().parent.glob("*.yaml")))  # one per kind
 
 
 def _scenario(name: str) -> Any:
@@ -19,7 +21,11 @@ def _scenario(name: str) -> Any:
     from fingerflow.scenarios.spec import SHIPPED, load_scenario
 
     path = Path(name)
-    return load_scenario(SHIPPED[name] if not path.exists() and name in SHIPPED else path)
+    if not path.exists() and name in SHIPPED:
+        path = SHIPPED[name]
+    elif not path.exists():
+        raise ValueError(f"scenario {name!r}: no such file, nor a shipped scenario (shipped: {', '.join(SHIPPED)})")
+    return load_scenario(path)
 
 
 def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
@@ -28,8 +34,8 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
     scenario = _scenario(args.scenario).with_trials(
         trials=args.trials, seed=args.seed, output=Path(args.out) if args.out else None
     )
-    if args.trials is not None and args.trials < 1:
-        raise SystemExit(f"fingerflow run: --trials must be >= 1, got {args.trials}")
+    if args.fresh:
+        _start_over(scenario.output)
     if args.viz and args.cluster is not None:
         raise SystemExit("fingerflow run: --viz runs the trials in this process, it cannot take --cluster")
     engine = _engine(args, "fingerflow run")
@@ -47,6 +53,7 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
 
             observer.finish()
             stop(observer.vis)
+    summary["output"] = str(scenario.output)  # where the rows, summary and plots are
     if observer is not None:
         summary["viz_frames"] = observer.frames
         summary["viz_wall_share"] = observer.spent_total / max(observer.wall_total, 1e-9)
@@ -77,25 +84,31 @@ def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
 def _engine(args: argparse.Namespace, command: str) -> Any:
     from fingerflow.scenarios.engine import engine_for
 
-    if args.workers < 1:
-        raise SystemExit(f"{command}: --workers must be >= 1, got {args.workers}")
     return engine_for(args.workers, args.cluster)
 
 
 def cmd_study(args: argparse.Namespace) -> dict[str, Any]:
     from fingerflow.scenarios.study import run_study
 
-    if args.trials is not None and args.trials < 1:
-        raise SystemExit(f"fingerflow study: --trials must be >= 1, got {args.trials}")
     engine = _engine(args, "fingerflow study")
-    out = Path(args.out) if args.out else Path("results") / f"study_{args.name}"
+    out = Path(args.out) if args.out else Path("results") / f"study_{Path(args.name).stem}"
+    if args.fresh:
+        _start_over(out)
     cells = None if args.cells is None else [c.strip() for c in args.cells.split(",") if c.strip()]
     return run_study(args.name, out, args.trials, args.seed, progress=not args.no_progress, engine=engine, cells=cells)
 
 
+def _start_over(folder: Path) -> None:
+    from fingerflow.scenarios.folder import start_over
+
+    moved = start_over(folder)
+    if moved is not None:
+        print(f"--fresh: moved the previous {folder} to {moved}", flush=True)
+
+
 def _add_engine(p: Any) -> None:
     p.add_argument(
-        "--workers", type=int, default=os.cpu_count() or 1, help="parallel worker processes (default: every core)"
+        "--workers", type=cli.count, default=os.cpu_count() or 1, help="parallel worker processes (default: every core)"
     )
     p.add_argument(
         "--cluster",
@@ -105,18 +118,27 @@ def _add_engine(p: Any) -> None:
     )
 
 
+def _add_fresh(p: Any) -> None:
+    p.add_argument(
+        "--fresh",
+        action="store_true",
+        help="move a previous run in the output folder aside (to FOLDER.replaced-TIME) and start over",
+    )
+
+
 def register(sub: Any, bench: Any) -> None:
     p = add_command(
         sub, "run", "run a scenario's trials in MuJoCo (resumable) and summarise them", cmd_run, params=False
     )
-    p.add_argument("scenario", help="a scenario YAML, or a shipped one by name (tabletop, roly_poly, ...)")
-    p.add_argument("--trials", type=int, default=None, help="override the file's number of trials")
-    p.add_argument("--seed", type=int, default=None)
+    p.add_argument("scenario", help=f"a scenario YAML, or a shipped one by name: {', '.join(SCENARIO_NAMES)}")
+    p.add_argument("--trials", type=cli.count, default=None, help="override the file's number of trials")
+    p.add_argument("--seed", type=cli.seed, default=None)
     _add_engine(p)
     p.add_argument("--out", default=None, help="output folder (default: the file's)")
+    _add_fresh(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.add_argument("--viz", action="store_true", help="stream the trials to a live meshcat viewer (prints its URL)")
-    p.add_argument("--viz-rate", type=float, default=30.0, help="live frames per simulated second at most")
+    p.add_argument("--viz-rate", type=cli.positive, default=30.0, help="live frames per simulated second at most")
     p = add_command(
         sub,
         "grip",
@@ -130,13 +152,13 @@ def register(sub: Any, bench: Any) -> None:
     )
     p.add_argument(
         "name",
-        choices=list(STUDY_NAMES),
-        help="table2: PBVS, open-loop FF and FF (294 trials); table3: bottle diameter x friction (60); "
-        "table4: hull thickness and thumb coverage (102)",
+        help=f"a study file, or a shipped study by name: {', '.join(STUDY_NAMES)} (table2: PBVS, open-loop FF "
+        "and FF, 294 trials; table3: bottle diameter x friction, 60; table4: hull thickness and thumb coverage, 102)",
     )
-    p.add_argument("--trials", type=int, default=None, help="trials per cell (default: the paper's)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--trials", type=cli.count, default=None, help="trials per cell (default: the paper's)")
+    p.add_argument("--seed", type=cli.seed, default=0)
     _add_engine(p)
     p.add_argument("--out", default=None, help="output folder (default: results/study_NAME)")
+    _add_fresh(p)
     p.add_argument("--cells", default=None, help="run only these cells (comma-separated), in the file's order")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")

@@ -19,8 +19,8 @@ from __future__ import annotations
 
 import multiprocessing
 import tempfile
-from collections.abc import Callable, Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any, Protocol
@@ -45,7 +45,7 @@ def trajectory_name(trial: int) -> str:
 class Engine(Protocol):
     """Runs trials of a scenario and yields their results as they finish."""
 
-    def run(self, scenario: Scenario, trials: list[int]) -> Iterator[TrialResult]: ...
+    def run(self, scenario: Scenario, trials: Iterable[int]) -> Iterator[TrialResult]: ...
 
 
 _SCENARIO: Scenario | None = None  # a pool worker's copy
@@ -76,36 +76,50 @@ class LocalPool:
         self.workers = workers
         self.retries = retries
 
-    def run(self, scenario: Scenario, trials: list[int]) -> Iterator[TrialResult]:
-        if self.workers == 1 or len(trials) <= 1:
-            for k in trials:
+    def run(self, scenario: Scenario, trials: Iterable[int]) -> Iterator[TrialResult]:
+        queue = iter(trials)
+        if self.workers == 1:
+            for k in queue:
                 yield trial_task(scenario, k)
             return
-        pending, breaks = list(trials), 0
+        retry: list[int] = []  # trials of a broken pool, run first by the next one
+        breaks = 0
         context = multiprocessing.get_context("spawn")
-        while pending:
-            if breaks > self.retries:
-                raise RuntimeError(
-                    f"{scenario.name!r}: worker processes died {breaks} times; trials not run: {sorted(pending)} "
-                    "(the finished ones are saved)"
-                )
-            pool = ProcessPoolExecutor(
-                min(self.workers, len(pending)), mp_context=context, initializer=_init, initargs=(scenario,)
-            )
+        window = 2 * self.workers  # trials in flight: memory does not grow with the count
+        while True:
+            pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_init, initargs=(scenario,))
+            futures: dict[Future[TrialResult], int] = {}
+            broken = False
             try:
-                futures = {pool.submit(_pool_task, k): k for k in pending}
-                pending = []
-                for future in as_completed(futures):
-                    try:
-                        result = future.result()
-                    except BrokenProcessPool:
-                        pending.append(futures[future])
-                        continue
-                    yield result
-                breaks += bool(pending)
+                while True:
+                    while not broken and len(futures) < window:
+                        drawn = retry.pop(0) if retry else next(queue, None)
+                        if drawn is None:
+                            break
+                        futures[pool.submit(_pool_task, drawn)] = drawn
+                    if not futures:
+                        break
+                    finished, _ = wait(futures, return_when=FIRST_COMPLETED)
+                    for future in finished:
+                        k = futures.pop(future)
+                        try:
+                            result = future.result()
+                        except BrokenProcessPool:
+                            retry.append(k)
+                            broken = True
+                            continue
+                        yield result
             finally:
                 pool.shutdown(wait=False, cancel_futures=True)
                 _stop(pool)
+            if not broken:
+                return
+            breaks += 1
+            if breaks > self.retries:
+                raise RuntimeError(
+                    f"{scenario.name!r}: worker processes died {breaks} times; trials {sorted(retry)} and any after "
+                    "them not run (the finished ones are saved; rerun to resume)"
+                )
 
 
 def _stop(pool: ProcessPoolExecutor) -> None:
@@ -124,7 +138,8 @@ class DaskCluster:
             raise ValueError("cluster: needs a scheduler address such as tcp://127.0.0.1:8786, got ''")
         self.address = address
 
-    def run(self, scenario: Scenario, trials: list[int]) -> Iterator[TrialResult]:
+    def run(self, scenario: Scenario, trials: Iterable[int]) -> Iterator[TrialResult]:
+        trials = list(trials)  # a cluster takes them all at once (the count is bounded by the scenario)
         try:
             from distributed import Client, as_completed
         except ImportError as error:  # pragma: no cover - the extra is part of the dev install

@@ -3,8 +3,9 @@ summary of a run.
 
 The file is the run's memory: a row is written and flushed to disk as soon as its trial
 finishes, so a run that is killed loses only the trials still running, and a rerun skips
-every trial already in the file. A line cut short by the kill is dropped on reopening (its
-trial runs again). Rows are kept in trial order when read, whatever order they finished in.
+every trial already in the file. A line cut short by the kill, or any line that is not a row,
+is moved to ``results.rejected.jsonl`` on reopening (its trial runs again). Rows are kept in
+trial order when read, whatever order they finished in.
 """
 
 from __future__ import annotations
@@ -30,40 +31,67 @@ def wilson_interval(successes: int, trials: int, z: float = 1.959964) -> tuple[f
 
 
 class ResultsFile:
-    """Append-only JSON-lines file of trial rows, each with a unique integer ``trial``."""
+    """Append-only JSON-lines file of trial rows, each with a unique integer ``trial``.
+
+    On opening, a line that is not a row (cut short by a kill, corrupted, a row without
+    ``trial`` or ``outcome``) is moved to ``<name>.rejected.jsonl`` beside the file, and the
+    file is rewritten (atomically) with the valid rows only, so those trials run again and
+    nothing valid is lost; ``rejected`` counts them."""
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.rejected_path = self.path.with_name(self.path.stem + ".rejected.jsonl")
+        self.rejected = 0
         self._rows: dict[int, dict[str, Any]] = {}
-        if self.path.exists():
-            self._load()
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            if self.path.exists():
+                self._load()
+        except OSError as error:
+            raise ValueError(f"{self.path}: cannot be read or written ({error.strerror or error})") from error
+
+    @staticmethod
+    def _row(line: bytes) -> dict[str, Any] | None:
+        """The row a line holds, or ``None`` if it holds none."""
+        if not line.endswith(b"\n"):
+            return None  # cut short by a kill
+        try:
+            row = json.loads(line)
+        except (json.JSONDecodeError, UnicodeDecodeError):
+            return None
+        if not isinstance(row, dict) or "outcome" not in row:
+            return None
+        trial = row.get("trial")
+        if not isinstance(trial, int) or isinstance(trial, bool) or trial < 0:
+            return None
+        return row
 
     def _load(self) -> None:
-        """Read the rows. Only a last line cut short by a kill (no newline) is dropped, and
-        cut from the file; any other line that is not a row is an error naming the file and
-        the line, and nothing is deleted."""
         text = self.path.read_bytes()
-        lines = text.splitlines(keepends=True)
-        keep = 0
-        for number, line in enumerate(lines, start=1):
-            if not line.endswith(b"\n"):
-                break  # cut short by a kill: drop it
-            try:
-                row = json.loads(line)
-                trial = row["trial"]
-                if not isinstance(trial, int) or isinstance(trial, bool) or "outcome" not in row:
-                    raise KeyError("outcome" if isinstance(trial, int) else "trial")
-            except (json.JSONDecodeError, UnicodeDecodeError, KeyError, TypeError) as error:
-                raise ValueError(
-                    f"{self.path}: line {number} is not a results row ({type(error).__name__}: {error}); "
-                    "fix or remove that line (nothing was deleted)"
-                ) from error
-            self._rows.setdefault(trial, row)
-            keep += len(line)
-        if keep < len(text):
-            with self.path.open("r+b") as file:
-                file.truncate(keep)
+        good: list[bytes] = []
+        bad: list[bytes] = []
+        for line in text.splitlines(keepends=True):
+            row = self._row(line)
+            if row is None:
+                if line.strip():
+                    bad.append(line if line.endswith(b"\n") else line + b"\n")
+                continue
+            good.append(line)
+            self._rows.setdefault(int(row["trial"]), row)
+        if not bad and len(b"".join(good)) == len(text):
+            return
+        self.rejected = len(bad)
+        if bad:  # kept, never deleted: first the rejected lines, then the file without them
+            with self.rejected_path.open("ab") as file:
+                file.write(b"".join(bad))
+                file.flush()
+                os.fsync(file.fileno())
+        temporary = self.path.with_name(self.path.name + ".tmp")
+        with temporary.open("wb") as file:
+            file.write(b"".join(good))
+            file.flush()
+            os.fsync(file.fileno())
+        os.replace(temporary, self.path)
 
     @property
     def done(self) -> set[int]:

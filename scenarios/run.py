@@ -9,7 +9,6 @@ already there. The summary goes to ``<output>/summary.json``; trajectories to
 
 from __future__ import annotations
 
-import hashlib
 import json
 import sys
 import time
@@ -18,6 +17,7 @@ from typing import Any
 
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.scenarios.engine import Engine, LocalPool, TrialResult, trajectory_name, trial_task
+from fingerflow.scenarios.folder import RunFolder
 from fingerflow.scenarios.plots import plot_run
 from fingerflow.scenarios.results import ResultsFile, summarise
 from fingerflow.scenarios.spec import Scenario
@@ -30,54 +30,6 @@ def _progress(done: int, total: int, started: float, stream: Any) -> None:
     elapsed = time.perf_counter() - started
     stream.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} trials, {elapsed:.0f} s")
     stream.flush()
-
-
-def manifest(scenario: Scenario) -> dict[str, Any]:
-    """What a results folder holds a run of: the scenario's name, kind, seed, controller and
-    robot, and a fingerprint of every setting a row depends on (not the number of trials, not
-    the folder, not where the robot's files lie)."""
-    settings = [
-        scenario.name,
-        scenario.kind,
-        repr(scenario.seed),
-        repr(scenario.duration),
-        repr(scenario.controller),
-        repr(scenario.bottle),
-        repr(scenario.tracker),
-        repr(scenario.sequence),
-        json.dumps(scenario.setup, sort_keys=True, default=repr),
-        scenario.torque_source,
-        scenario.robot.name,
-        repr(scenario.robot.plant),
-    ]
-    return {
-        "scenario": scenario.name,
-        "kind": scenario.kind,
-        "seed": scenario.seed,
-        "controller": scenario.controller.kind,
-        "robot": scenario.robot.name,
-        "fingerprint": hashlib.sha256("\n".join(settings).encode()).hexdigest(),
-    }
-
-
-def claim_folder(scenario: Scenario) -> None:
-    """Write the folder's manifest, or check that its rows are this scenario's: a folder that
-    holds another run (another scenario, seed, controller or setting) is an error, so runs
-    never mix. A folder from before manifests is taken as it is."""
-    path = scenario.output / "run.json"
-    mine = manifest(scenario)
-    if path.exists():
-        theirs = json.loads(path.read_text())
-        if theirs != mine:
-            differ = [k for k in mine if theirs.get(k) != mine[k]]
-            raise ValueError(
-                f"{scenario.output}: holds a run of {theirs.get('scenario')!r} (seed {theirs.get('seed')}, "
-                f"controller {theirs.get('controller')}), not of {mine['scenario']!r} (seed {mine['seed']}, "
-                f"controller {mine['controller']}): {', '.join(differ)} differ; give another --out"
-            )
-        return
-    scenario.output.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(mine, indent=2, sort_keys=True) + "\n")
 
 
 def run_scenario(
@@ -94,21 +46,41 @@ def run_scenario(
     a :class:`~fingerflow.scenarios.engine.DaskCluster` runs them on a cluster). An
     ``observer`` (the live viewer) sees every tick of every trial, so trials then run in
     this process, one after another."""
-    claim_folder(scenario)
+    with RunFolder(scenario):
+        return _run(scenario, workers, progress, plots, observer, engine)
+
+
+def _run(
+    scenario: Scenario,
+    workers: int,
+    progress: bool,
+    plots: bool,
+    observer: Callable[[dict[str, Any]], None] | None,
+    engine: Engine | None,
+) -> dict[str, Any]:
     results = ResultsFile(scenario.output / "results.jsonl")
-    pending = [k for k in range(scenario.trials) if k not in results.done]
-    if pending:  # an impossible set-up (an object out of reach) fails here, before any trial
-        draw_setup(scenario, pending[0], PinocchioRobot(scenario.robot))
+    if results.rejected:
+        sys.stderr.write(
+            f"{results.path}: {results.rejected} unreadable line(s) moved to {results.rejected_path.name}; "
+            "their trials run again\n"
+        )
+    done_before = {k for k in results.done if k < scenario.trials}
+    pending = (k for k in range(scenario.trials) if k not in done_before)  # iterated, never a list
+    first = next((k for k in range(scenario.trials) if k not in done_before), None)
+    if first is not None:  # an impossible set-up (an object out of reach) fails here, before any trial
+        draw_setup(scenario, first, PinocchioRobot(scenario.robot))
     started = time.perf_counter()
     stream = sys.stderr
-    done = scenario.trials - len(pending)
+    done = len(done_before)
     if progress:
         _progress(done, scenario.trials, started, stream)
     finished: Iterator[TrialResult]
     if observer is not None:
         finished = (trial_task(scenario, k, observer) for k in pending)
     else:
-        finished = (engine or LocalPool(workers)).run(scenario, pending)
+        if engine is None:
+            engine = LocalPool(workers if scenario.trials - done > 1 else 1)
+        finished = engine.run(scenario, pending)
     trajectories = scenario.output / "trajectories"
     trajectories.mkdir(parents=True, exist_ok=True)
     for row, trajectory in finished:

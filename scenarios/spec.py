@@ -45,6 +45,11 @@ HERE = Path(__file__).resolve().parent
 SHIPPED = {kind: HERE / f"{kind}.yaml" for kind in KINDS}  # one scenario file per kind
 CONTROLLERS = ("ff", "pbvs", "open_loop_ff")
 START_REGIONS = ("any", "cone", "thumb")
+# What a run may ask for: a mistyped count must not exhaust memory or never end (the paper's
+# largest study has 294 trials, its longest trial lasts seconds).
+MAX_TRIALS = 100_000
+MAX_DURATION_S = 3600.0
+MAX_SEED = 2**63 - 1
 
 # Each kind's set-up fields and defaults (lengths in m, speeds in m/s, times in s).
 SETUPS: dict[str, dict[str, Any]] = {
@@ -123,6 +128,15 @@ class Scenario:
     setup: dict[str, Any]
     torque_source: str = "external"
 
+    def __post_init__(self) -> None:
+        for key, value, top in (("trials", self.trials, MAX_TRIALS), ("seed", self.seed, MAX_SEED)):
+            if isinstance(value, bool) or not isinstance(value, int) or not (key == "seed" or value >= 1):
+                raise ConfigError(f"{key}: must be a whole number >= {0 if key == 'seed' else 1}, got {value!r}")
+            if not 0 <= value <= top:
+                raise ConfigError(f"{key}: must be in [0, {top}], got {value!r}")
+        if not 0.0 < self.duration <= MAX_DURATION_S:
+            raise ConfigError(f"duration: must be in (0, {MAX_DURATION_S:g}] s, got {self.duration!r}")
+
     def with_trials(self, trials: int | None = None, seed: int | None = None, output: Path | None = None) -> Scenario:
         """A copy with another number of trials, seed or output folder."""
         return replace(
@@ -133,11 +147,16 @@ class Scenario:
         )
 
 
-def _whole(f: Fields, key: str, default: int, minimum: int) -> int:
-    value = f.number(key, default, minimum=minimum)
-    if value != int(value):
+def _whole(f: Fields, key: str, default: int, minimum: int, maximum: int | None = None) -> int:
+    value = f.raw(key, default)
+    if isinstance(value, float) and value == int(value):
+        value = int(value)
+    if isinstance(value, bool) or not isinstance(value, int):
         raise ConfigError(f"{f.where(key)}: must be a whole number, got {value!r}")
-    return int(value)
+    if value < minimum or (maximum is not None and value > maximum):
+        bound = f">= {minimum}" if maximum is None else f"in [{minimum}, {maximum}]"
+        raise ConfigError(f"{f.where(key)}: must be {bound}, got {value!r}")
+    return value
 
 
 def _setup(kind: str, data: Any) -> dict[str, Any]:
@@ -157,7 +176,7 @@ def _setup(kind: str, data: Any) -> dict[str, Any]:
             if key in ("start_distance", "push_interval", "initial_speed") and not 0 <= out[key][0] <= out[key][1]:
                 raise ConfigError(f"setup.{key}: must be [low, high] with 0 <= low <= high, got {out[key]}")
         elif isinstance(default, int):
-            out[key] = _whole(f, key, default, 1)
+            out[key] = _whole(f, key, default, 1, 1000)
         else:
             out[key] = f.number(key, default, minimum=0.0)
     f.done()
@@ -237,9 +256,9 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
         name=name,
         kind=kind,
         robot=robot,
-        trials=_whole(f, "trials", 20, 1),
-        seed=_whole(f, "seed", 0, 0),
-        duration=f.number("duration", 8.0, minimum=0.0, exclusive=True),
+        trials=_whole(f, "trials", 20, 1, MAX_TRIALS),
+        seed=_whole(f, "seed", 0, 0, MAX_SEED),
+        duration=f.number("duration", 8.0, minimum=0.0, exclusive=True, maximum=MAX_DURATION_S),
         output=output,
         controller=controller,
         bottle=bottle,

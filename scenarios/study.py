@@ -256,14 +256,20 @@ def run_study(
     engine: Engine | None = None,
     cells: Sequence[str] | None = None,
 ) -> dict[str, Any]:
-    """Run (or resume) every cell of a study (or the named ``cells``, in the file's order,
-    each compared with the one before it among them) into ``out/<cell>``; return each cell's
-    figures beside the paper's, and write them to ``out/study.json`` and ``out/study.md``
-    with a Fig. 28-style scatter of every cell (``out/outcomes.png``). A cell's ``wall_s``
-    is this call's time on it (a resumed cell counts only the trials run now)."""
-    if name not in STUDIES:
-        raise ValueError(f"study must be one of {list(STUDIES)}, got {name!r}")
-    study = load_study(STUDIES[name], trials, seed)
+    """Run (or resume) every cell of a study (``name``: a shipped one, or a study file), or
+    the named ``cells`` in the file's order, each compared with the one before it among them,
+    into ``out/<cell>``; return each cell's figures beside the paper's, and write them to
+    ``out/study.json`` and ``out/study.md`` with a Fig. 28-style scatter of every cell
+    (``out/outcomes.png``). A cell's ``wall_s`` is this call's time on it (a resumed cell
+    counts only the trials run now)."""
+    if name in STUDIES:
+        path = STUDIES[name]
+    elif Path(name).is_file():
+        path = Path(name)
+    else:
+        raise ValueError(f"study {name!r}: no such file, nor a shipped study (shipped: {', '.join(STUDIES)})")
+    study = load_study(path, trials, seed)
+    name = study.name
     if cells is not None:
         names = [c.name for c in study.cells]
         unknown = [c for c in cells if c not in names]

@@ -48,12 +48,12 @@ class TrackerParams:
     def from_dict(data: Any, where: str = "tracker") -> TrackerParams:
         f = Fields(data, where)
         params = TrackerParams(
-            rate_hz=f.number("rate_hz", 30.0, minimum=0.0, exclusive=True),
-            latency=f.number("latency", 0.033, minimum=0.0),
+            rate_hz=f.number("rate_hz", 30.0, minimum=0.0, exclusive=True, maximum=10000.0),
+            latency=f.number("latency", 0.033, minimum=0.0, maximum=10.0),
             position_noise=f.number("position_noise", 0.002, minimum=0.0),
             orientation_noise_deg=f.number("orientation_noise_deg", 1.0, minimum=0.0),
             dropout=f.number("dropout", 0.0, minimum=0.0, maximum=1.0),
-            hold_time=f.number("hold_time", 0.3, minimum=0.0),
+            hold_time=f.number("hold_time", 0.3, minimum=0.0, maximum=3600.0),
             occlusion=f.flag("occlusion", True),
             perfect=f.flag("perfect", False),
         )

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -142,6 +143,8 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
     home = spec.home()[:n]
     attractor = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
     attempt = 0
+    rejected: Counter[str] = Counter()  # why each try failed, by the fields that decide it
+    placed = "setup.table_centre and setup.grid_span" if scenario.kind == "tabletop" else "setup.start_distance"
     while attempt < tries and misses < 100 * tries:
         # the robot's own active joints are drawn; unlocked ones start at their locked values,
         # so a 7-joint arm starts from the same hand poses as the 5-joint one
@@ -182,11 +185,13 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
                 table = Table(position=(float(cx), float(cy)), height=height)
                 x_hand = hand[:3, :3].T @ (centre - hand[:3, 3])
                 if not low <= float(np.linalg.norm(x_hand - attractor)) <= high:
+                    rejected[f"hand-object distance outside setup.start_distance (object placed by {placed})"] += 1
                     continue
                 side = "palmar" if x_hand[2] > 0 else "dorsal"
             else:
                 height = float(centre[2] - b.height / 2)
                 if not 0.6 < height < 1.3:
+                    rejected["object's base not 0.6-1.3 m above the floor (setup.start_distance)"] += 1
                     continue
                 table = Table(
                     position=(float(centre[0]), float(centre[1])), height=height, radius=setup["table_radius"]
@@ -195,6 +200,7 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
                 speed = rng.uniform(*setup["initial_speed"])
                 velocity = speed * np.array([math.cos(angle), math.sin(angle), 0.0])
             if not 0.6 < table.height < 1.3:
+                rejected["table not 0.6-1.3 m high (setup.table_heights)"] += 1
                 continue
             bottle = replace(b, position=tuple(centre + np.array([0, 0, 1e-4])))
         else:
@@ -222,17 +228,23 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
                     path.append((t, target))
                     here = target
             if not 0.7 < centre[2] < 1.5:
+                rejected["object not 0.7-1.5 m above the floor (setup.start_distance)"] += 1
                 continue
             bottle = replace(b, position=tuple(centre), **bottle_kw)
         if float(np.linalg.norm(np.asarray(bottle.position) - shoulder)) > reach:
+            rejected[f"object beyond the arm's reach of {reach:.2f} m ({placed})"] += 1
             continue
         scene = Scene(table=table, bottle=bottle, **scene_kwargs)
         if not _clear_start(spec, scene, q):
+            rejected["hand not clear of the scene or object out of view"] += 1
             continue
         return Setup(q, scene, side, velocity, pushes, path)
+    if misses:
+        rejected["outside setup.start_region"] = misses
+    why = "; ".join(f"{count} {reason}" for reason, count in rejected.most_common())
     raise ValueError(
-        f"scenario {scenario.name!r}, trial {trial}: found no start within the arm's reach ({reach:.2f} m), "
-        "in view, clear of the hand and in the start region (check setup.start_distance and setup.start_region)"
+        f"scenario {scenario.name!r}, trial {trial}: found no start within the arm's reach, in view, clear "
+        f"of the hand and in the start region; of the draws: {why}"
     )
 
 

@@ -44,10 +44,10 @@ def test_closing_json(capsys: pytest.CaptureFixture[str]) -> None:
     figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert figures["starts"] == 2 and figures["finger_gain"] == [80.0, 1.0, 260.0]
     assert figures["reached"] + figures["entered_before_caged"] >= 0 and isinstance(figures["passed"], bool)
-    with pytest.raises(SystemExit, match="--starts must be >= 1, got 0"):
-        main(["closing", "--starts", "0"])
-    with pytest.raises(SystemExit, match=r"--object-height must be >= 0 \[m\], got -0.2"):
-        main(["closing", "--object-height", "-0.2"])
+    for flag, value in (("--starts", "0"), ("--object-height", "-0.2"), ("--seed", "-1"), ("--starts", "1e400")):
+        with pytest.raises(SystemExit):
+            main(["closing", flag, value])
+        assert f"argument {flag}: must be" in capsys.readouterr().err
 
 
 def test_reach_with_fingers_following_exactly(capsys: pytest.CaptureFixture[str]) -> None:

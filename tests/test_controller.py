@@ -61,7 +61,7 @@ def test_step_returns_immutable_references(ff: FingerFlow) -> None:
         ({"object_rotation": np.eye(2)}, "object_rotation must have shape"),
         ({"object_rotation": np.full((3, 3), np.inf)}, "object_rotation must be finite"),
         ({"q_fingers": np.zeros(16)}, "q_fingers must have shape"),
-        ({"q_fingers": "open"}, "q_fingers must be numeric"),
+        ({"q_fingers": "open"}, "q_fingers must be real numbers"),
         ({"object_twist": np.zeros(3)}, "object_twist must have shape"),
     ],
 )

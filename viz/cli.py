@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from fingerflow import cli
 from fingerflow.cli import add_command
 
 DOCS_PAGE = """# Figures of the method
@@ -108,7 +109,9 @@ def register(sub: Any, bench: Any) -> None:
     p.add_argument(
         "--hide", default=None, help="layers to hide, comma-separated (robot, hull, flow, twist, trail, ...)"
     )
-    p.add_argument("--seconds", type=float, default=None, help="stop serving after this long (default: until Ctrl-C)")
+    p.add_argument(
+        "--seconds", type=cli.positive, default=None, help="stop serving after this long (default: until Ctrl-C)"
+    )
     choices = ["streamlines", "gamma", "closing", "sections", "all", "docs"]
     p = add_command(sub, "field", "draw the flow, Γ, the closing law and the hull's sections (PNG and SVG)", cmd_field)
     p.add_argument(

@@ -53,6 +53,9 @@ def page(commands: list[bytes], title: str = "fingerflow") -> str:
 
 
 def write(path: Path, commands: list[bytes], title: str = "fingerflow") -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(page(commands, title))
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(page(commands, title))
+    except OSError as error:
+        raise ValueError(f"--html {path}: cannot write the page there ({error.strerror or error})") from error
     return path

@@ -51,8 +51,16 @@ class Trajectory:
 def load(path: str | Path) -> Trajectory:
     """Read and check a trial file; every problem is a ``ValueError`` naming the file."""
     file = Path(path)
+    if file.is_dir():
+        raise ValueError(f"trial file {str(file)!r} is a folder; give one of its trajectories/trial_NNNNN.npz")
     if not file.is_file():
         raise ValueError(f"trial file {str(file)!r} does not exist")
+    with file.open("rb") as head:
+        if head.read(4) != b"PK\x03\x04":
+            raise ValueError(
+                f"trial file {str(file)!r} is not a trial file (.npz, a zip archive): give a "
+                "trajectories/trial_NNNNN.npz that `fingerflow run` wrote"
+            )
     try:
         with np.load(file, allow_pickle=False) as data:
             arrays = {k: data[k] for k in data.files}

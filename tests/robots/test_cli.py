@@ -38,10 +38,14 @@ def test_robot_closing_adds_the_real_fingers(capsys: pytest.CaptureFixture[str])
     figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert figures["starts"] == figures["run"] == 2 and 0 <= figures["touched_before_caged"] <= 2
     assert isinstance(figures["min_finger_clearance_uncaged_m"], float)
-    with pytest.raises(SystemExit, match="fingerflow robot closing: --object-height"):
+    with pytest.raises(SystemExit):
         main(["robot", "closing", "neodavid", "--object-height", "-1"])
+    assert "fingerflow robot closing: error: argument --object-height: must be" in capsys.readouterr().err
 
 
-def test_robot_closing_names_a_bad_cage() -> None:
-    with pytest.raises(SystemExit, match=r"fingerflow robot closing: --caged-distance must be > 0 \[m\], got -0.01"):
+def test_robot_closing_names_a_bad_cage(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit, match=r"fingerflow robot closing: --caged-distance must be > 0 \[m\], got 0.0"):
+        main(["robot", "closing", "neodavid", "--caged-distance", "0"])
+    with pytest.raises(SystemExit):
         main(["robot", "closing", "neodavid", "--caged-distance", "-0.01"])
+    assert "argument --caged-distance: must be" in capsys.readouterr().err

@@ -61,23 +61,38 @@ def test_mcnemar_exact_p_values() -> None:
 
 
 @pytest.mark.parametrize(
-    ("bad", "names"),
+    "bad",
     [
-        (b"not json\n", "JSONDecodeError"),
-        (b'{"outcome": "success"}\n', "trial"),
-        (b'{"trial": 7}\n', "outcome"),
-        (b'{"trial": "7", "outcome": "success"}\n', "trial"),
+        b"not json\n",
+        b'{"outcome": "success"}\n',
+        b'{"trial": 7}\n',
+        b'{"trial": "7", "outcome": "success"}\n',
+        b"[1, 2]\n",
+        b"\xff\xfe\x00garbage\n",
     ],
 )
-def test_a_bad_line_in_the_middle_is_named_and_nothing_is_deleted(tmp_path: Path, bad: bytes, names: str) -> None:
+def test_a_bad_line_in_the_middle_is_moved_aside_and_no_valid_row_is_lost(tmp_path: Path, bad: bytes) -> None:
+    """Issue 16, item 2: the unreadable line goes to results.rejected.jsonl, every valid row
+    before and after it stays, and the file is rewritten without it (its trial runs again)."""
     path = tmp_path / "results.jsonl"
     results = ResultsFile(path)
     results.append({"trial": 0, "outcome": "success"})
     with path.open("ab") as file:
         file.write(bad)
     results.append({"trial": 1, "outcome": "timeout"})  # a valid row after it
-    before = path.read_bytes()
-    message = rf"results.jsonl: line 2 is not a results row \(.*{names}.*nothing was deleted"
-    with pytest.raises(ValueError, match=message):
-        ResultsFile(path)
-    assert path.read_bytes() == before
+    reopened = ResultsFile(path)
+    assert reopened.done == {0, 1} and reopened.rejected == 1
+    assert (tmp_path / "results.rejected.jsonl").read_bytes() == bad
+    assert bad not in path.read_bytes() and path.read_bytes().count(b"\n") == 2
+    again = ResultsFile(path)  # stable: nothing more moves, nothing is lost
+    assert again.done == {0, 1} and again.rejected == 0
+    assert (tmp_path / "results.rejected.jsonl").read_bytes() == bad
+
+
+def test_a_cut_last_line_is_kept_in_the_rejected_file(tmp_path: Path) -> None:
+    path = tmp_path / "results.jsonl"
+    ResultsFile(path).append({"trial": 0, "outcome": "success"})
+    with path.open("a") as file:
+        file.write('{"trial": 1, "outc')
+    assert ResultsFile(path).done == {0}
+    assert (tmp_path / "results.rejected.jsonl").read_text() == '{"trial": 1, "outc\n'

@@ -16,8 +16,18 @@ def test_a_missing_or_corrupt_trial_file_is_a_clear_error(tmp_path: Path, trial_
         replay.load(tmp_path / "nothing.npz")
     junk = tmp_path / "junk.npz"
     junk.write_bytes(b"not a zip file at all")
-    with pytest.raises(ValueError, match=r"is not a readable trial file"):
+    with pytest.raises(ValueError, match=r"is not a trial file \(.npz, a zip archive\)"):
         replay.load(junk)
+    as_json = tmp_path / "summary.json"
+    as_json.write_text('{"trials": 1}')
+    with pytest.raises(ValueError, match=r"summary.json' is not a trial file"):  # issue 16: not "pickled data"
+        replay.load(as_json)
+    with pytest.raises(ValueError, match=r"is a folder; give one of its trajectories"):
+        replay.load(tmp_path)
+    cut = tmp_path / "cut.npz"
+    cut.write_bytes(trial_file.read_bytes()[:200])
+    with pytest.raises(ValueError, match=r"is not a readable trial file"):
+        replay.load(cut)
     with np.load(trial_file) as data:
         arrays = {k: data[k] for k in data.files}
     partial = tmp_path / "partial.npz"
