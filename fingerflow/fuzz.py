@@ -30,14 +30,15 @@ def magnitude_vector(rng: np.random.Generator, size: int) -> FloatArray:
     if kind == 0:
         return np.zeros(size)
     if kind == 1:
-        return rng.choice([-1.0, 1.0], size) * 1e308
+        return np.asarray(rng.choice([-1.0, 1.0], size), dtype=np.float64) * 1e308
     if kind == 2:
-        out = rng.normal(size=size) * 0.1
-        out[rng.integers(size)] = float(rng.choice([-1.0, 1.0])) * 10.0 ** rng.uniform(0, 307)
-        return out
-    direction = rng.normal(size=size)
-    direction /= np.linalg.norm(direction)
-    return direction * 10.0 ** rng.uniform(-320, 307)
+        spiked: FloatArray = rng.normal(size=size) * 0.1
+        spiked[rng.integers(size)] = float(rng.choice([-1.0, 1.0])) * 10.0 ** float(rng.uniform(0, 307))
+        return spiked
+    direction: FloatArray = rng.normal(size=size)
+    norm = 10.0 ** float(rng.uniform(-320, 307))
+    scaled: FloatArray = direction * (norm / float(np.linalg.norm(direction)))
+    return scaled
 
 
 def any_matrix(rng: np.random.Generator) -> FloatArray:
