@@ -128,8 +128,8 @@ class RunFolder:
                     f"--out {self.folder}: holds a run of {theirs.get('scenario')!r} (seed {theirs.get('seed')}, "
                     f"controller {theirs.get('controller')}, version {theirs.get('version')}), not of "
                     f"{mine['scenario']!r} (seed {mine['seed']}, controller {mine['controller']}, version "
-                    f"{mine['version']}): {', '.join(differ)} differ; give another --out, or --fresh to move "
-                    "the old run aside and start over"
+                    f"{mine['version']}); these differ: {', '.join(differ)}; give another --out, or --fresh to "
+                    "move the old run aside and start over"
                 )
             return
         try:

@@ -160,3 +160,41 @@ def test_flow_parameters_built_in_code_are_validated_too() -> None:
     ):
         with pytest.raises(ValueError, match=message):
             FlowParams(**kwargs)
+
+
+def test_a_far_object_gives_a_finite_bounded_twist_toward_it(ff: FingerFlow) -> None:
+    """Issue 16, item 6: |x| >= 3e152 made Γ overflow and the twist NaN."""
+    q = ff.params.hand_cage
+    from fingerflow.controller import FAR_DISTANCE
+
+    near = ff.step(np.array([0.6, 0.8, 0.0]) * FAR_DISTANCE, np.eye(3), q)
+    for distance in (3e152, 1e300, 1.7e308):
+        out = ff.step(np.array([0.6, 0.8, 0.0]) * distance, np.eye(3), q)
+        assert np.all(np.isfinite(out.hand_twist)) and out.saturated
+        assert np.linalg.norm(out.hand_twist[:3]) <= ff.params.max_linear_speed * (1 + 1e-12)
+        assert np.allclose(out.hand_twist, near.hand_twist, atol=1e-6)  # as at FAR_DISTANCE, in its direction
+    huge = ff.step(np.array([0.1, 0.0, 0.1]), np.eye(3) * 1e300, q, object_twist=np.full(6, 1e308))
+    assert np.all(np.isfinite(huge.hand_twist)) and huge.saturated
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        (np.array([0.1, 0.0, 0.1j]), "object_position must be real numbers"),
+        ([0.1, 0.0, 1j], "object_position must be real numbers"),
+        ([10**400, 0, 0], "object_position must be real numbers"),
+        ([0.1, "0", 0.1], "object_position must be real numbers"),
+        ({"x": 1}, "object_position must be real numbers"),
+        ([[0.1], [0.0, 0.1]], "object_position must be real numbers"),
+        ([0.1, 0.0, np.inf], r"object_position must be finite, got inf at index \[2\]"),
+    ],
+)
+def test_complex_text_ragged_and_huge_integers_are_refused(ff: FingerFlow, value: object, message: str) -> None:
+    """Issue 16, item 6: complex input lost its imaginary part silently; 10**400 raised
+    OverflowError; the message cut the array, so the bad element could be missing from it."""
+    with pytest.raises(ValueError, match=message):
+        ff.step(value, np.eye(3), ff.params.hand_cage)  # type: ignore[arg-type]
+    long = np.zeros((20,))
+    long[19] = np.nan
+    with pytest.raises(ValueError, match=r"q_fingers must be finite, got nan at index \[19\]"):
+        ff.step(np.array([0.1, 0.0, 0.1]), np.eye(3), long)

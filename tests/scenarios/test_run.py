@@ -147,3 +147,113 @@ def test_a_folder_holding_another_run_is_refused(tmp_path: Path, capsys: pytest.
     assert json.loads((out / "run.json").read_text())["scenario"] == "roly_poly"
     assert main(["run", str(roly), "--out", str(out), "--trials", "2", "--workers", "1", "--no-progress"]) == 0
     assert ResultsFile(out / "results.jsonl").done == {0, 1}
+
+
+def test_a_study_killed_and_corrupted_resumes_with_every_trial_once(tmp_path: Path) -> None:
+    """Issue 16: a SIGKILL during a study and a corrupted results line end with every
+    finished trial present and none duplicated."""
+    study = tmp_path / "mini.yaml"
+    study.write_text(
+        yaml.safe_dump(
+            {
+                "title": "a two-cell study",
+                "scenario": "roly_poly",
+                "trials": 4,
+                "overrides": SHORT,
+                "cells": {"shipped": {}, "perfect": {"overrides": {"tracker": {"perfect": True}}}},
+            },
+            sort_keys=False,  # the cells run in the file's order
+        )
+    )
+    out = tmp_path / "study"
+    command = [sys.executable, "-m", "fingerflow.cli", "study", str(study), "--out", str(out), "--workers", "1"]
+    process = subprocess.Popen(
+        [*command, "--no-progress"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
+    second = out / "perfect" / "results.jsonl"
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline and (not second.exists() or second.read_text().count("\n") < 1):
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    first = out / "shipped" / "results.jsonl"
+    lines = first.read_text().splitlines(keepends=True)
+    assert len(lines) == 4 and 1 <= second.read_text().count("\n") < 4
+    first.write_text(lines[0] + "garbage that is no row\n" + "".join(lines[1:]))
+    assert main(["study", str(study), "--out", str(out), "--workers", "1", "--no-progress"]) == 0
+    for cell in ("shipped", "perfect"):
+        trials = [json.loads(line)["trial"] for line in (out / cell / "results.jsonl").read_text().splitlines()]
+        assert sorted(trials) == [0, 1, 2, 3]
+    assert (out / "shipped" / "results.rejected.jsonl").read_text() == "garbage that is no row\n"
+    assert main(["study", str(study), "--out", str(out), "--workers", "2", "--no-progress"]) == 0  # nothing reruns
+    assert [r["trial"] for r in _rows(out / "perfect")] == [0, 1, 2, 3]
+
+
+def test_run_says_where_its_results_are(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _scenario_file(tmp_path, output=str(tmp_path / "here"))
+    assert main(["run", str(path), "--trials", "1", "--no-progress", "--json"]) == 0
+    out = capsys.readouterr().out
+    assert json.loads(out.strip().splitlines()[-1])["output"] == str(tmp_path / "here")
+    assert any(line.startswith("output") and str(tmp_path / "here") in line for line in out.splitlines())
+
+
+def test_user_errors_are_one_line_naming_the_cause(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Issue 16's list of raw tracebacks: each is now one line on stderr, exit 2."""
+    utf16 = tmp_path / "utf16.yaml"
+    utf16.write_bytes("kind: roly_poly\n".encode("utf-16"))
+    twice = tmp_path / "twice.yaml"
+    twice.write_text("kind: roly_poly\ntrials: 2\ntrials: 3\n")
+    cases = [
+        (["run", str(utf16)], "utf16.yaml: not a UTF-8 text file"),
+        (["run", str(twice)], "key 'trials' given twice"),
+        (["run", str(tmp_path)], "is a folder, not a YAML file"),
+        (["run", "roly-poly"], "no such file, nor a shipped scenario (shipped: tabletop, swinging_bottle"),
+        (["study", "tabel2"], "no such file, nor a shipped study (shipped: "),
+        (["replay", str(tmp_path)], "is a folder; give one of its trajectories"),
+    ]
+    for argv, message in cases:
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and message in err and "Traceback" not in err, (argv, err)
+    for argv, flag in (
+        (["run", "roly_poly", "--seed", "-1"], "--seed"),
+        (["run", "roly_poly", "--trials", "0"], "--trials"),
+    ):
+        with pytest.raises(SystemExit):
+            main(argv)
+        assert f"argument {flag}: must be" in capsys.readouterr().err
+
+
+def test_debug_shows_the_traceback(tmp_path: Path) -> None:
+    command = [sys.executable, "-m", "fingerflow.cli", "run", str(tmp_path / "none.yaml")]
+    quiet = subprocess.run(command, capture_output=True, text=True)
+    loud = subprocess.run([*command[:3], "--debug", *command[3:]], capture_output=True, text=True)
+    assert quiet.returncode == 2 and "Traceback" not in quiet.stderr and quiet.stderr.count("\n") == 1
+    assert "Traceback" in loud.stderr and "none.yaml" in loud.stderr
+
+
+def test_run_help_lists_every_shipped_scenario(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert all(kind in text for kind in SHIPPED)
+
+
+def test_the_pool_draws_trials_as_it_runs_them(tmp_path: Path) -> None:
+    """Issue 16, item 4: trials are iterated in a bounded window, never materialised."""
+    from fingerflow.scenarios.engine import LocalPool
+
+    scenario = load_scenario(_scenario_file(tmp_path)).with_trials(trials=6, output=tmp_path / "w")
+    drawn: list[int] = []
+
+    def trials():  # type: ignore[no-untyped-def]
+        for k in range(6):
+            drawn.append(k)
+            yield k
+
+    seen_at_first = None
+    finished = []
+    for row, _ in LocalPool(2).run(scenario, trials()):
+        seen_at_first = len(drawn) if seen_at_first is None else seen_at_first
+        finished.append(row["trial"])
+    assert sorted(finished) == list(range(6)) and seen_at_first is not None and seen_at_first <= 4
