@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -34,6 +35,17 @@ def _rows(folder: Path) -> list[dict[str, object]]:
     for row in rows:
         row.pop("wall_s")
     return rows
+
+
+def _kill_when(argv: list[str], results: Path, rows: int) -> None:
+    """Run ``fingerflow ARGV`` in a process group and SIGKILL it once ``results`` holds ``rows``."""
+    command = [sys.executable, "-m", "fingerflow.cli", *argv]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline and (not results.exists() or results.read_text().count("\n") < rows):
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
 
 
 def test_every_shipped_scenario_loads() -> None:
@@ -82,14 +94,8 @@ def test_a_worker_killed_mid_run_loses_no_trial(tmp_path: Path) -> None:
 
 def test_a_killed_run_resumes_with_every_trial_once(tmp_path: Path) -> None:
     path = _scenario_file(tmp_path, output=str(tmp_path / "killed"))
-    command = [sys.executable, "-m", "fingerflow.cli", "run", str(path), "--trials", "6", "--no-progress"]
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     results = tmp_path / "killed" / "results.jsonl"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and (not results.exists() or results.read_text().count("\n") < 2):
-        time.sleep(0.05)
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
+    _kill_when(["run", str(path), "--trials", "6", "--no-progress"], results, 2)
     before = results.read_text().count("\n")
     assert 2 <= before < 6
     assert main(["run", str(path), "--trials", "6", "--no-progress"]) == 0
@@ -166,16 +172,8 @@ def test_a_study_killed_and_corrupted_resumes_with_every_trial_once(tmp_path: Pa
         )
     )
     out = tmp_path / "study"
-    command = [sys.executable, "-m", "fingerflow.cli", "study", str(study), "--out", str(out), "--workers", "1"]
-    process = subprocess.Popen(
-        [*command, "--no-progress"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
-    )
     second = out / "perfect" / "results.jsonl"
-    deadline = time.monotonic() + 180
-    while time.monotonic() < deadline and (not second.exists() or second.read_text().count("\n") < 1):
-        time.sleep(0.05)
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
+    _kill_when(["study", str(study), "--out", str(out), "--workers", "1", "--no-progress"], second, 1)
     first = out / "shipped" / "results.jsonl"
     lines = first.read_text().splitlines(keepends=True)
     assert len(lines) == 4 and 1 <= second.read_text().count("\n") < 4
@@ -246,7 +244,7 @@ def test_the_pool_draws_trials_as_it_runs_them(tmp_path: Path) -> None:
     scenario = load_scenario(_scenario_file(tmp_path)).with_trials(trials=6, output=tmp_path / "w")
     drawn: list[int] = []
 
-    def trials():  # type: ignore[no-untyped-def]
+    def trials() -> Iterator[int]:
         for k in range(6):
             drawn.append(k)
             yield k
