@@ -98,8 +98,8 @@ def _hold_in_power_grasp(spec: RobotSpec, seconds: float) -> tuple[float, float]
 
 @pytest.mark.xfail(
     reason="known miss: this hand's power grasp holds a 5 cm bottle (it no longer slides out) but 2.1-2.8 cm "
-    "from x*, not within 1 cm (see robots/neodavid/README.md)",
-    strict=False,
+    "from x*, not within 1 cm (see robots/neodavid/README.md; `fingerflow grip roly_poly` reports the shift)",
+    strict=True,
 )
 def test_a_bottle_in_the_power_grasp_stays_near_the_attractor(neodavid: RobotSpec) -> None:
     placed, worst = _hold_in_power_grasp(neodavid, 5.0)

@@ -18,12 +18,20 @@ OUTCOMES = {"success", "dropped", "false_confirmation", "finger_collision", "kno
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_a_short_trial_runs_and_reports(kind: str, tmp_path: Path) -> None:
+    """A 0.5 s trial of each kind: the hand closes in on the object, and the row says what
+    the trajectory shows (its start, its closest approach, no grasp in that time)."""
     scenario = scenario_from_dict({"kind": kind, "duration": 0.5, "seed": 3}, tmp_path, kind)
     row = run_trial(scenario, 0, tmp_path / "trajectories")
     assert row["trial"] == 0 and row["outcome"] in OUTCOMES and row["region"] in ("palmar", "dorsal")
     assert row["simulated_s"] == pytest.approx(0.5, abs=0.002)
     saved = np.load(tmp_path / "trajectories" / "trial_00000.npz")
     assert saved["q"].shape[1] == len(scenario.robot.full_joints) and len(saved["t"]) >= 40
+    distance = np.linalg.norm(saved["x"] - saved["attractor"], axis=1)  # object to x*, in {H}
+    assert np.allclose(row["start_x"], saved["x"][0])
+    assert distance[-1] < 0.9 * distance[0]  # Finger Flow brings the object toward x*
+    assert row["closest_distance"] <= distance.min() + 1e-9  # every tick, not only the recorded ones
+    assert row["closest_distance"] > distance.min() - 0.01
+    assert not row["held"] and row["time_to_grasp"] is None and row["outcome"] != "success"
 
 
 def test_a_push_due_while_the_bottle_is_at_top_speed_is_skipped(tmp_path: Path) -> None:
