@@ -7,6 +7,7 @@ import argparse
 import json
 import os
 import sys
+import time
 from collections.abc import Callable, Sequence
 from importlib.metadata import entry_points
 from typing import Any
@@ -78,6 +79,16 @@ def cmd_verify(args: argparse.Namespace) -> dict[str, Any]:
     from fingerflow.verify import seam_jumps, sweep
 
     ff = _controller(args)
+    started = time.perf_counter()
+
+    def progress(done: int, total: int, converged: int, penetrated: int) -> None:
+        if not args.no_progress:
+            sys.stderr.write(
+                f"\rverify: configuration {done}/{total}, {converged}/{done * args.starts} converged, "
+                f"{penetrated} penetrations, {time.perf_counter() - started:.0f} s" + ("\n" if done == total else "")
+            )
+            sys.stderr.flush()
+
     report = sweep(
         ff,
         configurations=args.configurations,
@@ -85,6 +96,7 @@ def cmd_verify(args: argparse.Namespace) -> dict[str, Any]:
         seed=args.seed,
         dt=args.dt,
         duration=args.duration,
+        progress=progress,
     ).as_dict()
     failures = list(report.pop("failures"))  # type: ignore[call-overload]
     for failure in failures:
@@ -283,6 +295,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--starts", type=count, default=2000)
     p.add_argument("--seed", type=seed, default=None)
     p.add_argument("--dt", type=time_step, default=2e-3)
+    p.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
     p.add_argument("--duration", type=seconds, default=10.0)
 
     p = add("reach", "kinematic closed loop: a free-flying hand grasps a stationary object", cmd_reach)

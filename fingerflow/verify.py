@@ -9,6 +9,7 @@ below ``1 - 1e-3`` or a state lies inside the hull.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -149,8 +150,10 @@ def sweep(
     duration: float = 10.0,
     dt: float = 2e-3,
     tolerance: float = 1e-3,
+    progress: Callable[[int, int, int, int], None] | None = None,
 ) -> SweepReport:
-    """Run the O1/O2 sweep; ``seed=None`` draws fresh entropy."""
+    """Run the O1/O2 sweep; ``seed=None`` draws fresh entropy. ``progress(done, total,
+    converged, penetrated)`` is called after each configuration."""
     rng = np.random.default_rng(seed)
     attractor = ff.attractor
     converged = penetrated = dorsal = axis = 0
@@ -181,6 +184,8 @@ def sweep(
                     "min_gamma": float(result.min_gamma[i]),
                 }
             )
+        if progress is not None:
+            progress(index + 1, len(configs), converged, penetrated)
     return SweepReport(
         configurations=len(configs),
         starts_per_configuration=starts,

@@ -139,10 +139,16 @@ class TrialScene:
         for layer in self.hidden:
             vis[layer_path(layer)].set_property("visible", False)
 
-    def look_at(self, target: FloatArray, offset: tuple[float, float, float] = (1.0, -0.9, 0.45)) -> None:
-        """Point the viewer's camera at a world point from ``offset`` [m] away."""
+    def look_at(self, target: FloatArray, offset: tuple[float, float, float] = (0.9, -0.8, 0.35)) -> None:
+        """Frame a world point (the object at the start, so the hand and the object are in view)
+        from ``offset`` [m] away. meshcat's orbit controls always aim at the world origin, so the
+        scene's root is shifted by ``-target`` (every pose below it stays in world coordinates)
+        and the camera placed at ``offset`` from the origin."""
+        self.vis[ROOT].set_transform(_translation(-np.asarray(target, dtype=np.float64)))
+        for helper in ("/Grid", "/Axes"):  # the viewer's own floor grid and world axes would sit at the target
+            self.vis[helper].set_property("visible", False)
         node = self.vis["/Cameras/default"]
-        node.set_transform(_translation(np.asarray(target, dtype=np.float64)))
+        node.set_transform(np.eye(4))
         x, y, z = offset  # three.js is y-up under "rotated"
         node["rotated/<object>"].set_property("position", [x, z, -y])
 

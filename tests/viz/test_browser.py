@@ -95,6 +95,12 @@ def test_an_exported_replay_opens_offline_and_seeks_to_the_recorded_pose(
     page.wait_for_function("window.fingerflowReady === true", timeout=60000)
     _check_scene(page)
     _check_picture(page, tmp_path / "replay.png")
+    centre = page.evaluate(  # issue 16: the camera looked at the world origin, the hand cut off at the top
+        """() => { const o = viewer.scene_tree.find(["meshcat","fingerflow","object"]).object;
+                   const p = new o.position.constructor(); o.getWorldPosition(p); p.project(viewer.camera);
+                   return [p.x, p.y]; }"""
+    )
+    assert abs(centre[0]) < 0.3 and abs(centre[1]) < 0.3, centre  # the object near the middle at the start
     for t in (0.4, 1.2):
         page.evaluate(f"window.fingerflowSeek({t})")
         pose = page.evaluate(
