@@ -72,7 +72,7 @@ def _interval(alpha: FloatArray, knot_alpha: FloatArray) -> tuple[np.ndarray, np
 
 
 def interpolate(alpha: FloatArray, knot_alpha: FloatArray, knot_values: FloatArray) -> FloatArray:
-    """Cubic Hermite interpolation in ``α`` with zero end slopes, Eq. (A.8)-(A.9) per NOTES.
+    """Cubic Hermite interpolation in ``α`` with zero end slopes, Eq. (A.8)-(A.9) as docs/errata.md reads them.
 
     ``v(α) = v_k + (v_{k+1} - v_k)(3t² - 2t³)``, ``t = (α - α_k)/(α_{k+1} - α_k)``; the last
     interval wraps to ``α_0 + 2π``. Args: ``alpha`` (N,) [rad], ``knot_alpha`` (K,),

@@ -14,7 +14,7 @@ def transition(gamma: FloatArray, sigma1: float, gamma0: float, form: str = "ren
 
     With Table D.9's ``σ_1 = 0.01``, ``Γ_0 = 150``, the paper's form gives ``η(1) ≈ 0.95``, so
     the flow on the boundary is not exactly tangent. ``form="renormalised"`` (the default)
-    returns ``η̃ = min(1, η(Γ)/η(1))``, which is 1 on the boundary (see NOTES).
+    returns ``η̃ = min(1, η(Γ)/η(1))``, which is 1 on the boundary (see docs/errata.md).
 
     Args:
         gamma: the metric ``Γ`` (dimensionless).

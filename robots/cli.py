@@ -18,11 +18,12 @@ def cmd_check(args: argparse.Namespace) -> dict[str, Any]:
     from fingerflow.robots.check import closing_rule, hull_coverage, kinematics
 
     spec = load_spec(args.name)
-    rng = np.random.default_rng(args.seed)
-    figures: dict[str, Any] = {"robot": spec.name}
-    figures.update(kinematics(spec, args.configurations, rng))
-    figures.update(hull_coverage(spec, rng, between=args.between))
-    figures.update(closing_rule(spec, args.starts, 0 if args.seed is None else args.seed))
+    seed = int(np.random.SeedSequence().generate_state(1)[0]) if args.seed is None else args.seed
+    figures: dict[str, Any] = {"robot": spec.name, "seed": seed}
+    # each part draws from its own stream of the seed, so each figure is reproducible alone
+    figures.update(kinematics(spec, args.configurations, np.random.default_rng([seed, 0])))
+    figures.update(hull_coverage(spec, np.random.default_rng([seed, 1]), between=args.between))
+    figures.update(closing_rule(spec, args.starts, seed))
     return figures
 
 

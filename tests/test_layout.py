@@ -5,6 +5,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 NUMPY_INTERNALS = {"cython_runtime"}
 
 
@@ -41,3 +43,17 @@ def test_the_stack_installs_inside_the_fingerflow_namespace(tmp_path: Path) -> N
     result = json.loads(_run(code, tmp_path))
     for name in ("robots", "controllers", "scenarios", "viz"):
         assert result[name] and not result[f"{name} bare"], result
+
+
+def test_every_folder_of_the_stack_is_a_package_of_the_build() -> None:
+    """Issue 16: ``pip install`` warned that ``fingerflow.scenarios.studies`` was absent from
+    ``packages`` (a data folder inside a package must be one too)."""
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
+    root = Path(__file__).resolve().parents[1]
+    config = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]
+    packages, dirs = set(config["packages"]), config["package-dir"]
+    for name, folder in dirs.items():
+        for sub in (root / folder).rglob("*"):
+            if sub.is_dir() and sub.name != "__pycache__" and any(p.is_file() for p in sub.iterdir()):
+                dotted = ".".join([name, *sub.relative_to(root / folder).parts])
+                assert dotted in packages, f"{sub} holds files but {dotted} is not in pyproject's packages"
