@@ -36,7 +36,8 @@ def number_flag(kind: type, minimum: float, maximum: float, what: str) -> Callab
 
 
 # Types of the command-line flags: argparse then names the flag in its one-line error.
-count = number_flag(int, 1, 10**9, "a whole number in [1, 1e9]")
+count = number_flag(int, 1, 10**6, "a whole number in [1, 1e6]")  # counts are materialised: bounded
+workers = number_flag(int, 1, 256, "a whole number of processes in [1, 256]")
 seed = number_flag(int, 0, 2**63 - 1, "a whole number in [0, 2^63)")
 positive = number_flag(float, 1e-12, 1e9, "a number in (0, 1e9]")
 nonnegative = number_flag(float, 0.0, 1e9, "a number in [0, 1e9]")

@@ -108,7 +108,10 @@ def _start_over(folder: Path) -> None:
 
 def _add_engine(p: Any) -> None:
     p.add_argument(
-        "--workers", type=cli.count, default=os.cpu_count() or 1, help="parallel worker processes (default: every core)"
+        "--workers",
+        type=cli.workers,
+        default=min(os.cpu_count() or 1, 256),
+        help="parallel worker processes (default: every core)",
     )
     p.add_argument(
         "--cluster",

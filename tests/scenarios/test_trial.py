@@ -57,7 +57,7 @@ def test_bad_scenarios_are_named(tmp_path: Path) -> None:
         scenario_from_dict({"kind": "tabletop", "object": {"mass": -0.5}}, tmp_path)
     with pytest.raises(ConfigError, match=r"colour: unknown field"):
         scenario_from_dict({"kind": "tabletop", "colour": "red"}, tmp_path)
-    with pytest.raises(ConfigError, match=r"setup.grid: must be >= 1"):
+    with pytest.raises(ConfigError, match=r"setup.grid: must be in \[1, 1000\], got 0"):
         scenario_from_dict({"kind": "tabletop", "setup": {"grid": 0}}, tmp_path)
     with pytest.raises(ConfigError, match=r"controller.rate_hz: the plant steps at 1000 Hz"):
         scenario_from_dict({"kind": "tabletop", "controller": {"rate_hz": 300}}, tmp_path)

@@ -49,3 +49,18 @@ def test_the_html_page_is_self_contained(tmp_path: Path, trial_file: Path) -> No
     assert "<script src" not in text and "<link" not in text  # nothing to fetch
     assert main(["replay", str(trial_file), "--html", str(tmp_path / "cli.html"), "--json"]) == 0
     assert (tmp_path / "cli.html").stat().st_size > 1e5
+
+
+def test_a_page_that_cannot_be_written_is_one_line(
+    trial_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Issue 16: ``replay --html`` into a read-only place gave a traceback."""
+
+    def refuse(self: Path, *args: object, **kwargs: object) -> None:
+        raise PermissionError(13, "Permission denied", str(self))
+
+    monkeypatch.setattr(Path, "write_text", refuse)
+    out = tmp_path / "page.html"
+    assert main(["replay", str(trial_file), "--html", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"--html {out}: cannot write the page there (Permission denied)" in err
