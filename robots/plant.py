@@ -28,11 +28,15 @@ from fingerflow._checks import FloatArray, as_array
 MAX_REFERENCE_LEAD = 0.05  # [rad] the arm servos' integrated reference stays this close to q
 MAX_HAND_LEAD = (0.01, 0.1)  # [m, rad] the floating hand's target stays this close to the palm
 
-_CONTACT_TYPES = (
-    mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS,
-    mujoco.mjtConstraint.mjCNSTR_CONTACT_PYRAMIDAL,
-    mujoco.mjtConstraint.mjCNSTR_CONTACT_ELLIPTIC,
-)
+# Which constraint types are contacts, as a lookup table by type (np.isin cost ~140 µs a tick)
+_IS_CONTACT = np.zeros(max(int(t) for t in mujoco.mjtConstraint.__members__.values()) + 1, dtype=bool)
+_IS_CONTACT[
+    [
+        int(mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS),
+        int(mujoco.mjtConstraint.mjCNSTR_CONTACT_PYRAMIDAL),
+        int(mujoco.mjtConstraint.mjCNSTR_CONTACT_ELLIPTIC),
+    ]
+] = True
 
 
 class Plant:
@@ -261,7 +265,7 @@ class Plant:
         paper's external torque estimate sees); the robot touching itself is internal. With
         ``touching`` (a body name), only the contacts with that body count."""
         data, model = self.data, self.model
-        contact = np.isin(data.efc_type, _CONTACT_TYPES)
+        contact = _IS_CONTACT[data.efc_type]
         forces = np.where(contact, data.efc_force, 0.0)
         if contact.any():
             rows = np.flatnonzero(contact)
