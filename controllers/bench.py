@@ -60,7 +60,7 @@ def bench_ik(robot_name: str = "neodavid", calls: int = 1000, repeats: int = 3, 
     for (q, _x, _r, _f), twist in zip(states, twists, strict=True):
         q_pin = default_ik.arm.model_configuration(q)
         configuration = pink.Configuration(model, data, q_pin)
-        target = configuration.get_transform_frame_to_world(frame) * pin.exp6(pin.Motion(twist * base.dt))
+        target = configuration.get_transform_frame_to_world(frame) * pin.exp6(pin.Motion(twist / default_ik.rate_hz))
         pink_inputs.append((q_pin, target))
 
     def control_loop(ik: DifferentialIK) -> tuple[list[float], float]:
@@ -79,7 +79,7 @@ def bench_ik(robot_name: str = "neodavid", calls: int = 1000, repeats: int = 3, 
         configuration = pink.Configuration(model, data, q_pin)
         task.set_target(target)
         start = time.perf_counter()
-        pink.solve_ik(configuration, [task], base.dt, solver="daqp", damping=base.damping)
+        pink.solve_ik(configuration, [task], 1.0 / default_ik.rate_hz, solver="daqp", damping=base.damping)
         return time.perf_counter() - start
 
     control_loop(default_ik)  # warm up: caches, branch predictors, the CPU's clock

@@ -38,7 +38,7 @@ def fuzz_solve(ik: DifferentialIK, calls: int, bad_calls: int, rng: np.random.Ge
             report.note(f"solve returned non-finite q̇ (mode {out.mode})")
             continue
         with np.errstate(over="ignore"):  # q far beyond its limits: the box saturates, as it should
-            lower, upper = velocity_bounds(arm, q, ik.params)
+            lower, upper = velocity_bounds(arm, q, ik.params, ik.rate_hz)
         if (
             out.velocity.shape != (n,)
             or (out.velocity < lower - TOLERANCE).any()

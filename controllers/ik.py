@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-from fingerflow.controllers.params import IKParams
+from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams
 from fingerflow.controllers.qp import QPSolver, make_solver
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 
@@ -149,10 +149,13 @@ def bounds_into(box: Box, q: FloatArray, rate: float, lower: FloatArray, upper: 
     np.minimum(vmax, np.maximum(0.0, (high - q) * rate), out=upper)
 
 
-def velocity_bounds(arm: ArmModel, q: FloatArray, params: IKParams) -> tuple[FloatArray, FloatArray]:
-    """The box on ``q̇`` at ``q`` (see :func:`bounds_into`)."""
+def velocity_bounds(
+    arm: ArmModel, q: FloatArray, params: IKParams, rate_hz: float = CONTROL_RATE_HZ
+) -> tuple[FloatArray, FloatArray]:
+    """The box on ``q̇`` at ``q`` for a command held one period ``1/rate_hz`` [s] (see
+    :func:`bounds_into`)."""
     lower, upper = np.empty(arm.n), np.empty(arm.n)
-    bounds_into(limit_box(arm, params), q, 1.0 / params.dt, lower, upper)
+    bounds_into(limit_box(arm, params), q, rate_hz, lower, upper)
     return lower, upper
 
 
@@ -208,10 +211,14 @@ class DifferentialIK:
         frame: str = "hand",
         active: tuple[str, ...] | None = None,
         posture: FloatArray | None = None,
+        rate_hz: float = CONTROL_RATE_HZ,
     ) -> None:
         self.params = params or IKParams.default()
         self.arm = ArmModel(robot, frame, active)
         n = self.arm.n
+        if not (isinstance(rate_hz, (int, float)) and math.isfinite(rate_hz) and rate_hz > 0.0):
+            raise ValueError(f"rate_hz must be a finite rate > 0 [Hz], got {rate_hz!r}")
+        self.rate_hz = float(rate_hz)  # the control rate: each command is held 1/rate_hz [s]
         if n < 4:
             raise ValueError(f"the IK needs at least 4 active joints (3 for the translation), got {n}")
         self.posture = self.arm.preferred(posture)
@@ -228,7 +235,7 @@ class DifferentialIK:
         rate = p.posture_weight * p.posture_gain
         self._two_rate, self._two_pull = 2.0 * rate, 2.0 * rate * self.posture
         self._two_wr = 2.0 * p.orientation_weight
-        self._rate = 1.0 / p.dt
+        self._rate = self.rate_hz
         self._lower = np.zeros(n + 1)  # s ∈ [0, 1]
         self._upper = np.ones(n + 1)
         self._rows = np.zeros((3, n + 1))

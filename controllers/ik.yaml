@@ -1,5 +1,4 @@
 # Differential IK of the hand twist (ours; the paper maps with Eq. (22)). Units: s, m, rad.
-dt: 0.001                  # control period [s]: position limits must hold over it
 solver: daqp               # daqp | osqp (own APIs, the fast paths) | qpsolvers:<name> (see qp.py)
 orientation_weight: 1.0    # w_r on |J_ω q̇ - ω|^2, below the exact translation [1/(rad/s)^2]
 posture_weight: 1.0e-3     # w_p on |q̇ - K_p (q_pref - q)|^2 [1/(rad/s)^2]

@@ -18,13 +18,16 @@ if TYPE_CHECKING:
     from fingerflow.robots.spec import RobotSpec
 
 HERE = Path(__file__).resolve().parent
+# The control rate [Hz] unless the caller gives one: the paper's kinematics rate (Sec. 6). The
+# IK's period is always the caller's control period, never a second setting (a command held
+# for 2 ms must respect the limits over 2 ms).
+CONTROL_RATE_HZ = 1000.0
 
 
 @dataclass(frozen=True)
 class IKParams:
     """The differential IK (see ``controllers/ik.yaml`` for the meaning and units)."""
 
-    dt: float = 0.001
     solver: str = "daqp"
     orientation_weight: float = 1.0
     posture_weight: float = 1e-3
@@ -45,12 +48,16 @@ class IKParams:
 
     @staticmethod
     def from_dict(data: Any, where: str = "ik") -> IKParams:
+        if isinstance(data, dict) and "dt" in data:
+            raise ConfigError(
+                f"{where}.dt: the IK's period is the control period (controller.rate_hz), not a field of its own; "
+                f"remove it (got {data['dt']!r})"
+            )
         f = Fields(data, where)
         solver = f.raw("solver", "daqp")
         if not isinstance(solver, str) or not solver:
             raise ConfigError(f"{f.where('solver')}: must be a solver name, got {solver!r}")
         params = IKParams(
-            dt=f.number("dt", minimum=0.0, exclusive=True, maximum=0.1),
             solver=solver,
             orientation_weight=f.number("orientation_weight", 1.0, minimum=0.0),
             posture_weight=f.number("posture_weight", 1e-3, minimum=0.0),

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 from fingerflow.controllers.ik import ArmModel, IKResult, scale_into, velocity_bounds
-from fingerflow.controllers.params import IKParams
+from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 
 from fingerflow._checks import FloatArray
@@ -37,8 +37,10 @@ class PseudoInverseIK:
         active: tuple[str, ...] | None = None,
         translation_only: bool = True,
         posture: FloatArray | None = None,
+        rate_hz: float = CONTROL_RATE_HZ,
     ) -> None:
         self.params = params or IKParams.default()
+        self.rate_hz = float(rate_hz)  # the control rate: each command is held 1/rate_hz [s]
         self.arm = ArmModel(robot, frame, active)
         self.translation_only = translation_only
         self.posture = self.arm.preferred(posture)
@@ -55,6 +57,6 @@ class PseudoInverseIK:
         pinv = damped_pseudo_inverse(task)
         null = self.params.posture_gain * (self.posture - q) if null_velocity is None else null_velocity
         velocity = pinv @ target + (np.eye(n) - pinv @ task) @ null
-        lower, upper = velocity_bounds(self.arm, q, self.params)
+        lower, upper = velocity_bounds(self.arm, q, self.params, self.rate_hz)
         velocity = scale_into(velocity, lower, upper)
         return IKResult(velocity, "pseudo_inverse", float("nan"), jac, twist)

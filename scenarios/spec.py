@@ -30,8 +30,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams, SequenceParams
 from fingerflow.controllers.params import HERE as CONTROLLERS_DIR
-from fingerflow.controllers.params import IKParams, SequenceParams
 from fingerflow.robots.scene import Bottle
 from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec, load_spec
 from fingerflow.scenarios.tracker import TrackerParams
@@ -235,7 +235,7 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
         raise ConfigError(f"controller.finger_flow.{error}") from error
     controller = ControllerSpec(
         kind=c.text("kind", CONTROLLERS, "ff"),
-        rate_hz=c.number("rate_hz", 1000.0, minimum=1.0, maximum=10000.0),
+        rate_hz=c.number("rate_hz", CONTROL_RATE_HZ, minimum=1.0, maximum=10000.0),
         ik=ik,
         finger_flow=finger_flow,
         object_velocity=c.flag("object_velocity", False),

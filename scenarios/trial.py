@@ -291,7 +291,11 @@ def run_trial(
     ff = FingerFlow(scenario.controller.finger_flow)
     torque_body = "bottle" if scenario.torque_source == "object" else None
     carrier = make_carrier(
-        plant, robot, DifferentialIK(robot, scenario.controller.ik), scenario.sequence, ff.params.hand_cage
+        plant,
+        robot,
+        DifferentialIK(robot, scenario.controller.ik, rate_hz=scenario.controller.rate_hz),
+        scenario.sequence,
+        ff.params.hand_cage,
     )
     carrier.reset(setup.q_arm, spec.home_fingers)
     sequence = carrier.sequence

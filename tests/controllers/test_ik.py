@@ -16,7 +16,7 @@ def test_limits_hold_for_any_state_and_reference(neodavid_robot: PinocchioRobot,
     """10⁴ configurations (a third on or next to a limit) and twists (a quarter ten times too fast)."""
     ik = DifferentialIK(neodavid_robot)
     lo, hi, vmax = ik.arm.lower, ik.arm.upper, ik.arm.velocity_limit
-    dt = ik.params.dt
+    dt = 1.0 / ik.rate_hz
     for k in range(10_000):
         q = rng.uniform(lo, hi)
         if k % 3 == 0:  # on a limit, or within 1 mrad of it
@@ -90,8 +90,8 @@ def test_agrees_with_pink(xarm_robot: PinocchioRobot, rng: np.random.Generator) 
         assert ours.mode == "exact"
         q_pin = ik.arm.model_configuration(q)
         config = pink.Configuration(ik.arm.model, ik.arm.model.createData(), q_pin)
-        task.set_target(config.get_transform_frame_to_world(frame) * pin.exp6(pin.Motion(twist * params.dt)))
-        theirs_pin = pink.solve_ik(config, [task], params.dt, solver="daqp", damping=params.damping)
+        task.set_target(config.get_transform_frame_to_world(frame) * pin.exp6(pin.Motion(twist / ik.rate_hz)))
+        theirs_pin = pink.solve_ik(config, [task], 1.0 / ik.rate_hz, solver="daqp", damping=params.damping)
         theirs = ik.arm.active_order(theirs_pin)
         assert np.linalg.norm(ours.velocity - theirs) <= 1e-4 * np.linalg.norm(theirs), (ours.velocity, theirs)
         checked += 1
@@ -187,3 +187,19 @@ def test_a_point_makes_the_objects_relative_motion_exact(
         checked += 1
     assert checked > 150
     assert ik.solve(ik.arm.home, np.zeros(6), point=np.array([np.nan, 0.0, 0.0])).mode == "bad_input"
+
+
+def test_the_limits_hold_over_the_control_period_the_caller_runs_at(neodavid_robot: PinocchioRobot) -> None:
+    """Issue 17: the IK's limit box was computed over ik.yaml's 1 ms while a 500 Hz controller
+    held each command 2 ms; the period is now the caller's rate, one source."""
+    fast, slow = DifferentialIK(neodavid_robot), DifferentialIK(neodavid_robot, rate_hz=500.0)
+    q = fast.arm.upper - 1e-3  # 1 mrad inside every upper limit (within the margin)
+    q = np.minimum(q, fast.arm.upper - fast.params.limit_margin - 1e-3)  # 1 mrad inside the margin
+    twist = np.array([0.3, 0.3, 0.3, 1.0, 1.0, 1.0])
+    for ik in (fast, slow):
+        res = ik.solve(q, twist)
+        after = q + res.velocity / ik.rate_hz
+        assert np.all(after <= ik.arm.upper - ik.params.limit_margin + 1e-12)
+    assert np.abs(slow.solve(q, twist).velocity).max() <= np.abs(fast.solve(q, twist).velocity).max() + 1e-12
+    with pytest.raises(ValueError, match="rate_hz must be a finite rate > 0"):
+        DifferentialIK(neodavid_robot, rate_hz=0.0)

@@ -16,10 +16,10 @@ def test_defaults_are_the_papers() -> None:
 
 
 def test_bad_fields_are_named() -> None:
-    with pytest.raises(ConfigError, match=r"ik.dt: must be > 0"):
-        IKParams.from_dict({"dt": 0.0})
+    with pytest.raises(ConfigError, match=r"ik.dt: the IK's period is the control period \(controller.rate_hz\)"):
+        IKParams.from_dict({"dt": 0.001})
     with pytest.raises(ConfigError, match=r"ik.gain: unknown field"):
-        IKParams.from_dict({"dt": 0.001, "gain": 1})
+        IKParams.from_dict({"gain": 1})
     data = {
         "torque_min": 0.1,
         "joints_min": 6.5,
