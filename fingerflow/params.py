@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow._yaml import ConfigError, Fields, load_mapping
+from fingerflow._yaml import ConfigError, Fields, check_number, check_vector, load_mapping
 from fingerflow.flow import INSIDE_LAWS, S1_CONTINUITY, FlowParams
 from fingerflow.hull_params import DATA, HullParams
 from fingerflow.orientation import SYMMETRIES
@@ -72,7 +72,43 @@ class FingerFlowParams:
     max_linear_speed: float = 3.0
     max_angular_speed: float = 6.0
 
+    def __post_init__(self) -> None:
+        """Every check of a field, whichever way the parameters are built (a file,
+        :meth:`with_changes`, the constructor): the same message for the same bad value.
+        Numbers are stored as floats, vectors as float arrays."""
+        set_ = object.__setattr__
+        for name, minimum, exclusive in (
+            ("object_radius", 0.0, False),
+            ("object_half_length", 0.0, False),
+            ("max_linear_speed", 0.0, True),
+            ("max_angular_speed", 0.0, True),
+        ):
+            set_(self, name, check_number(name, getattr(self, name), minimum, exclusive))
+        for name, choices in (("object_extent", EXTENTS), ("object_symmetry", SYMMETRIES)):
+            if getattr(self, name) not in choices:
+                raise ConfigError(f"{name}: must be one of {list(choices)}, got {getattr(self, name)!r}")
+        if not isinstance(self.compensate_rotation, bool):
+            raise ConfigError(f"compensate_rotation: must be true or false, got {self.compensate_rotation!r}")
+        for name in ("stiffness", "finger_gain"):
+            values = _vector(name, getattr(self, name), 3)
+            if np.any(values <= 0.0):
+                raise ConfigError(f"{name}: every entry must be > 0, got {list(values)}")
+            set_(self, name, values)
+        for name in ("hand_cage", "power_grasp"):
+            values = _vector(name, getattr(self, name), None)
+            if values.size != self.hull.n_finger_joints:
+                raise ConfigError(f"{name}: must give {self.hull.n_finger_joints} finger joints, got {values.size}")
+            set_(self, name, values)
+        flat = _vector("desired_rotation", self.desired_rotation, None)
+        if flat.size != 9:
+            raise ConfigError(f"desired_rotation: must be a 3x3 rotation, got {flat.size} entries")
+        rotation = flat.reshape(3, 3)
+        if np.abs(rotation.T @ rotation - np.eye(3)).max() > 1e-9 or np.linalg.det(rotation) < 0.0:
+            raise ConfigError(f"desired_rotation: must be a rotation matrix, got {rotation.tolist()}")
+        set_(self, "desired_rotation", rotation)
+
     def with_changes(self, **changes: Any) -> FingerFlowParams:
+        """A copy with some fields replaced, checked as a file's are."""
         return replace(self, **changes)
 
     @staticmethod
@@ -123,32 +159,28 @@ class FingerFlowParams:
             raise ConfigError(f"desired_rotation.axis: must be non-zero, got {list(axis)}")
         desired = axis_angle(axis, np.deg2rad(rot.number("angle_deg")))
         rot.done()
-        stiffness = f.vector("stiffness", 3)
-        finger_gain = f.vector("finger_gain", 3)
-        for name, values in (("stiffness", stiffness), ("finger_gain", finger_gain)):
-            if np.any(values <= 0.0):
-                raise ConfigError(f"{name}: every entry must be > 0, got {list(values)}")
+        # the fields' checks are the type's (__post_init__); the file's defaults are DEFAULTS'
         params = FingerFlowParams(
             flow=flow,
             hull=hull,
-            object_radius=f.number("object_radius", minimum=0.0),
-            object_extent=f.text("object_extent", EXTENTS, "point"),
-            object_half_length=f.number("object_half_length", minimum=0.0),
+            object_radius=f.raw("object_radius"),
+            object_extent=f.raw("object_extent"),
+            object_half_length=f.raw("object_half_length"),
             desired_rotation=desired,
-            stiffness=stiffness,
-            object_symmetry=f.text("object_symmetry", SYMMETRIES, "none"),
-            finger_gain=finger_gain,
-            hand_cage=_finger_vector(f, "hand_cage", hull.n_finger_joints),
-            power_grasp=_finger_vector(f, "power_grasp", hull.n_finger_joints),
-            compensate_rotation=f.flag("compensate_rotation", True),
-            max_linear_speed=f.number("max_linear_speed", 3.0, minimum=0.0, exclusive=True),
-            max_angular_speed=f.number("max_angular_speed", 6.0, minimum=0.0, exclusive=True),
+            stiffness=f.raw("stiffness"),
+            object_symmetry=f.raw("object_symmetry"),
+            finger_gain=f.raw("finger_gain"),
+            hand_cage=_finger_vector(f, "hand_cage"),
+            power_grasp=_finger_vector(f, "power_grasp"),
+            compensate_rotation=f.raw("compensate_rotation"),
+            max_linear_speed=f.raw("max_linear_speed"),
+            max_angular_speed=f.raw("max_angular_speed"),
         )
         f.done()
         return params
 
 
-def _finger_vector(f: Fields, key: str, size: int) -> FloatArray:
+def _finger_vector(f: Fields, key: str) -> Any:
     """A finger configuration: a flat list, or a mapping finger name → its 4 joints."""
     raw = f.raw(key)
     if isinstance(raw, dict):
@@ -156,8 +188,14 @@ def _finger_vector(f: Fields, key: str, size: int) -> FloatArray:
         names = [n for n in FINGERS if fields.has(n)]
         values = np.concatenate([fields.vector(n, 4) for n in names]) if names else np.zeros(0)
         fields.done()
-    else:
-        values = f.vector(key, None)
-    if values.size != size:
-        raise ConfigError(f"{f.where(key)}: must give {size} finger joints, got {values.size}")
-    return values
+        return values
+    return raw
+
+
+def _vector(name: str, value: Any, size: int | None) -> FloatArray:
+    """``value`` as a finite float vector (any sequence or array; ``size`` entries unless None)."""
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, list) and value and isinstance(value[0], list):
+        value = [v for row in value for v in (row if isinstance(row, list) else [row])]
+    return check_vector(name, value, size)

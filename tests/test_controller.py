@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from fingerflow import ConfigError, FingerFlow, Region
+from fingerflow import ConfigError, FingerFlow, FingerFlowParams, Region
 from fingerflow.hull_params import DATA
 from fingerflow.kinematic import random_rotation
 
@@ -160,6 +160,41 @@ def test_flow_parameters_built_in_code_are_validated_too() -> None:
     ):
         with pytest.raises(ValueError, match=message):
             FlowParams(**kwargs)
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "message"),
+    [
+        ("max_linear_speed", -3.0, r"^max_linear_speed: must be > 0.0, got -3.0$"),
+        ("max_angular_speed", "fast", r"^max_angular_speed: must be a number, got 'fast'$"),
+        ("object_radius", -0.01, r"^object_radius: must be >= 0.0, got -0.01$"),
+        ("object_extent", "sphere", r"^object_extent: must be one of \['point', 'capsule'\], got 'sphere'$"),
+        ("object_symmetry", "full", r"^object_symmetry: must be one of"),
+        ("stiffness", [20.0, 0.0, 20.0], r"^stiffness: every entry must be > 0"),
+        ("finger_gain", [80.0, 1.0], r"^finger_gain: must have 3 entries"),
+        ("hand_cage", [0.0] * 19, r"^hand_cage: must give 20 finger joints, got 19$"),
+        ("compensate_rotation", "yes", r"^compensate_rotation: must be true or false"),
+    ],
+)
+def test_with_changes_and_the_loader_refuse_the_same_values_alike(
+    tmp_path: Path, field: str, value: object, message: str
+) -> None:
+    """Issue 17: ``with_changes(max_linear_speed=-3.0)`` was accepted (and reversed the twist);
+    the checks are now the type's, so every way of building the parameters says the same."""
+    with pytest.raises(ConfigError, match=message):
+        FingerFlowParams.default().with_changes(**{field: value})
+    path = tmp_path / "ff.yaml"
+    path.write_text(yaml.safe_dump({field: value}))
+    with pytest.raises(ConfigError, match=message):
+        FingerFlow.from_yaml(path)
+
+
+def test_with_changes_keeps_good_values_as_floats() -> None:
+    params = FingerFlowParams.default().with_changes(max_linear_speed=2, finger_gain=[320, 320, 260])
+    assert params.max_linear_speed == 2.0 and isinstance(params.max_linear_speed, float)
+    assert params.finger_gain.dtype == np.float64 and params.finger_gain.tolist() == [320.0, 320.0, 260.0]
+    with pytest.raises(ConfigError, match="desired_rotation: must be a rotation matrix"):
+        params.with_changes(desired_rotation=np.eye(3) * 2.0)
 
 
 def test_a_far_object_gives_a_finite_bounded_twist_toward_it(ff: FingerFlow) -> None:
