@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow._yaml import ConfigError, Fields, load_mapping
+from fingerflow._yaml import ConfigError, Fields, deep_merge, load_mapping
 
 if TYPE_CHECKING:
     from fingerflow.robots.spec import RobotSpec
@@ -101,12 +101,12 @@ class SequenceParams:
         """``controllers/sequence.yaml`` under the robot's ``sequence.yaml``, under ``overrides``.
         Arm joints unlocked for a run (:meth:`RobotSpec.with_unlocked`) hold their locked values
         in the postures, at gain 1, so the robot's file speaks of its own active joints."""
-        data = {**load_mapping(HERE / "sequence.yaml"), **load_mapping(robot.sequence_file)}
+        data = deep_merge(load_mapping(HERE / "sequence.yaml"), load_mapping(robot.sequence_file))
         held = [float(v) for v in np.rad2deg(robot.home_arm[len(robot.arm_active) - len(robot.unlocked) :])]
         for key in ("pour_posture_deg", "place_posture_deg", "posture_gain"):
             if held and isinstance(data.get(key), list):
                 data[key] = [*data[key], *([1.0] * len(held) if key == "posture_gain" else held)]
-        return SequenceParams.from_dict({**data, **(overrides or {})}, len(robot.arm_active), where)
+        return SequenceParams.from_dict(deep_merge(data, overrides or {}), len(robot.arm_active), where)
 
     @staticmethod
     def default() -> SequenceParams:

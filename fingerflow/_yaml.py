@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import re
 from collections.abc import Mapping
 from pathlib import Path
@@ -88,6 +89,19 @@ def load_mapping(path: str | Path) -> dict[str, Any]:
     if not isinstance(data, dict):
         raise ConfigError(f"{file}: the top level must be a mapping, got {type(data).__name__}")
     return data
+
+
+def deep_merge(base: Any, over: Any) -> Any:
+    """``over`` laid on ``base``: mappings merged key by key, at every depth; anything else
+    (a number, a list, a path) replaced by ``over``'s. The one merge of every layer (the
+    parameter files over their defaults, a scenario's overrides, a study's cells), so
+    ``desired_rotation: {angle_deg: 80}`` keeps the default's axis wherever it is given."""
+    if isinstance(base, Mapping) and isinstance(over, Mapping):
+        out = dict(base)
+        for key, value in over.items():
+            out[key] = deep_merge(base.get(key), value)
+        return out
+    return copy.deepcopy(over)
 
 
 class Fields:

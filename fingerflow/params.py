@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow._yaml import ConfigError, Fields, check_number, check_vector, load_mapping
+from fingerflow._yaml import ConfigError, Fields, check_number, check_vector, deep_merge, load_mapping
 from fingerflow.flow import INSIDE_LAWS, S1_CONTINUITY, FlowParams
 from fingerflow.hull_params import DATA, HullParams
 from fingerflow.orientation import SYMMETRIES
@@ -128,7 +128,7 @@ class FingerFlowParams:
         """Parameters from a mapping laid over the defaults (unknown fields are errors)."""
         if not isinstance(data, dict):
             raise ConfigError(f"the parameters must be a mapping, got {data!r}")
-        merged = {**load_mapping(DEFAULTS), **data}
+        merged = deep_merge(load_mapping(DEFAULTS), data)
         f = Fields(merged, "")
         raw_hull = f.raw("hull")
         if isinstance(raw_hull, str):

@@ -36,7 +36,7 @@ from fingerflow.robots.scene import Bottle
 from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec, load_spec
 from fingerflow.scenarios.tracker import TrackerParams
 
-from fingerflow._yaml import ConfigError, Fields, load_mapping
+from fingerflow._yaml import ConfigError, Fields, deep_merge, load_mapping
 from fingerflow.cage import cylinder_half_length
 from fingerflow.params import FingerFlowParams
 
@@ -221,7 +221,7 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
         raise ConfigError(f"object: {error}") from error
 
     c = Fields(f.raw("controller", {}), "controller")
-    ik = IKParams.from_dict({**load_mapping(CONTROLLERS_DIR / "ik.yaml"), **_mapping(c, "ik")}, "controller.ik")
+    ik = IKParams.from_dict(deep_merge(load_mapping(CONTROLLERS_DIR / "ik.yaml"), _mapping(c, "ik")), "controller.ik")
     # over the robot's own file, itself over the paper's values; r_o is the object's radius
     # and L its axis' half-length as a capsule (Assumption 1: the tracker knows the object)
     # unless the file says otherwise

@@ -23,7 +23,6 @@ from the same poses (the paper's protocol for Tables 2 and 4).
 
 from __future__ import annotations
 
-import copy
 import json
 import sys
 import time
@@ -37,7 +36,7 @@ from fingerflow.scenarios.results import ResultsFile, mcnemar, wilson_interval
 from fingerflow.scenarios.run import run_scenario
 from fingerflow.scenarios.spec import SHIPPED, Scenario, scenario_from_dict
 
-from fingerflow._yaml import ConfigError, Fields, load_mapping
+from fingerflow._yaml import ConfigError, Fields, deep_merge, load_mapping
 
 HERE = Path(__file__).resolve().parent / "studies"
 STUDIES = {path.stem: path for path in sorted(HERE.glob("*.yaml"))}  # every file in studies/ is one
@@ -62,19 +61,9 @@ class Study:
     cells: tuple[Cell, ...]
 
 
-def merge(base: Any, over: Any) -> Any:
-    """``over`` on ``base``: mappings merged key by key, anything else replaced."""
-    if isinstance(base, dict) and isinstance(over, dict):
-        out = dict(base)
-        for key, value in over.items():
-            out[key] = merge(base.get(key), value)
-        return out
-    return copy.deepcopy(over)
-
-
 def merge_hull(hull: dict[str, Any], over: dict[str, Any], where: str) -> dict[str, Any]:
     """A hull mapping with ``over``'s fields; ``over["knots"]`` maps knot names to fields."""
-    out = merge(hull, {k: v for k, v in over.items() if k != "knots"})
+    out = deep_merge(hull, {k: v for k, v in over.items() if k != "knots"})
     knots = over.get("knots", {})
     if not isinstance(knots, dict):
         raise ConfigError(f"{where}.knots: must map knot names to fields, got {knots!r}")
@@ -84,7 +73,7 @@ def merge_hull(hull: dict[str, Any], over: dict[str, Any], where: str) -> dict[s
             raise ConfigError(f"{where}.knots.{name}: no such knot, the hull has {names}")
         if not isinstance(fields, dict):
             raise ConfigError(f"{where}.knots.{name}: must be a mapping, got {fields!r}")
-    out["knots"] = [merge(k, knots.get(k["name"], {})) for k in hull["knots"]]
+    out["knots"] = [deep_merge(k, knots.get(k["name"], {})) for k in hull["knots"]]
     return dict(out)
 
 
@@ -121,7 +110,7 @@ def load_study(path: str | Path, trials: int | None = None, seed: int = 0) -> St
     per_cell = int(count) if trials is None else trials
     if per_cell < 1:
         raise ConfigError(f"trials: must be >= 1, got {per_cell}")
-    base = merge(load_mapping(scenario_file), _mapping(f, "overrides"))
+    base = deep_merge(load_mapping(scenario_file), _mapping(f, "overrides"))
     cells_data = _mapping(f, "cells")
     if not cells_data:
         raise ConfigError("cells: a study needs at least one cell")
@@ -130,13 +119,15 @@ def load_study(path: str | Path, trials: int | None = None, seed: int = 0) -> St
     for cell_name, raw in cells_data.items():
         where = f"cells.{cell_name}"
         c = Fields(raw if raw is not None else {}, where)
-        data = merge(base, _mapping(c, "overrides"))
+        data = deep_merge(base, _mapping(c, "overrides"))
         hull = _mapping(c, "hull")
         paper = _paper(c.raw("paper", {}), f"{where}.paper")
         c.done()
         try:
             if hull:
-                data = merge(data, {"controller": {"finger_flow": {"hull": _hull_over(data, hull, f"{where}.hull")}}})
+                data = deep_merge(
+                    data, {"controller": {"finger_flow": {"hull": _hull_over(data, hull, f"{where}.hull")}}}
+                )
             scenario = scenario_from_dict(data, scenario_file.parent, f"{name}_{cell_name}")
         except ConfigError as error:
             raise ConfigError(f"{where}: {error}") from error

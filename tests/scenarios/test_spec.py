@@ -60,3 +60,25 @@ def test_a_tabletop_out_of_reach_blames_the_table_not_the_distance(tmp_path: Pat
     with pytest.raises(ValueError, match=r"found no start.*setup\.table_centre") as error:
         draw_setup(scenario, 0, PinocchioRobot(scenario.robot), tries=50)
     assert "of the draws: 50 " in str(error.value)
+
+
+def test_a_nested_override_keeps_the_defaults_beside_it(tmp_path: Path) -> None:
+    """Issue 17: ``desired_rotation: {angle_deg: 80}`` failed with "axis: missing" in a
+    scenario: every layer merges deeply now (one merge)."""
+    import numpy as np
+
+    from fingerflow._yaml import deep_merge
+
+    scenario = load_scenario(_file(tmp_path, "controller: {finger_flow: {desired_rotation: {angle_deg: 80}}}\n"))
+    expected = np.array(
+        [
+            [1, 0, 0],
+            [0, np.cos(np.radians(80)), -np.sin(np.radians(80))],
+            [0, np.sin(np.radians(80)), np.cos(np.radians(80))],
+        ]
+    )
+    assert np.allclose(scenario.controller.finger_flow.desired_rotation, expected)
+    assert deep_merge({"a": {"b": 1, "c": [1, 2]}, "d": "x"}, {"a": {"c": [3]}, "d": {"e": 1}}) == {
+        "a": {"b": 1, "c": [3]},
+        "d": {"e": 1},
+    }
