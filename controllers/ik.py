@@ -72,11 +72,6 @@ class IKResult:
         """``|J_v q̇ - v|`` [m/s]."""
         return float(np.linalg.norm(self.jacobian[:3] @ self.velocity - self.twist[:3]))
 
-    @property
-    def rotation_error(self) -> float:
-        """``|J_ω q̇ - ω|`` [rad/s]."""
-        return float(np.linalg.norm(self.jacobian[3:] @ self.velocity - self.twist[3:]))
-
 
 class ArmModel:
     """Pinocchio model of the active joints alone: the robot's model with every other joint

@@ -12,15 +12,9 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from fingerflow._checks import FloatArray, as_array
+from fingerflow._checks import FloatArray, as_array, positive
 
 TABLE_THICKNESS = 0.03  # [m]
-
-
-def _positive(name: str, value: float) -> float:
-    if not np.isfinite(value) or value <= 0.0:
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-    return float(value)
 
 
 @dataclass(frozen=True)
@@ -35,9 +29,9 @@ class Table:
 
     def __post_init__(self) -> None:
         as_array("table.position", self.position, (2,))
-        _positive("table.height", self.height)
-        _positive("table.radius", self.radius)
-        _positive("table.friction", self.friction)
+        positive("table.height", self.height)
+        positive("table.radius", self.radius)
+        positive("table.friction", self.friction)
 
 
 @dataclass(frozen=True)
@@ -80,7 +74,7 @@ class Bottle:
         if not np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-6) or np.linalg.det(rotation) < 0:
             raise ValueError(f"bottle.orientation must be a rotation matrix, got {rotation.tolist()}")
         for name in ("radius", "height", "mass", "friction"):
-            _positive(f"bottle.{name}", getattr(self, name))
+            positive(f"bottle.{name}", getattr(self, name))
         if not abs(self.com_offset) < self.height / 2:
             raise ValueError(
                 f"bottle.com_offset must lie inside the bottle (|.| < {self.height / 2}), got {self.com_offset}"
@@ -90,11 +84,11 @@ class Bottle:
                 f"bottle.round_base needs height > 2 radius, got height {self.height} and radius {self.radius}"
             )
         if self.hand_friction is not None:
-            _positive("bottle.hand_friction", self.hand_friction)
+            positive("bottle.hand_friction", self.hand_friction)
         if self.rope_anchor is not None:
             as_array("bottle.rope_anchor", self.rope_anchor, (3,))
         if self.rope_length is not None:
-            _positive("bottle.rope_length", self.rope_length)
+            positive("bottle.rope_length", self.rope_length)
 
     def inertia(self) -> FloatArray:
         """Principal moments [kg m^2] about the centre of mass: those of the homogeneous
