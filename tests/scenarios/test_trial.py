@@ -207,3 +207,34 @@ def test_the_objects_velocity_fed_forward_changes_the_hands_motion(tmp_path: Pat
     assert not scenario_from_dict(base, tmp_path).controller.object_velocity  # the paper's χ_o = 0
     a, b = run_trial(scenario_from_dict(base, tmp_path), 0), run_trial(scenario_from_dict(fed, tmp_path), 0)
     assert a["start_x"] == b["start_x"] and a["closest_distance"] != b["closest_distance"]
+
+
+def _close(a: object, b: object, path: str = "") -> None:
+    """Equal, floats to 1e-12 relative (JSON's round trip), at every depth."""
+    if isinstance(a, float) and isinstance(b, float):
+        assert a == b or abs(a - b) <= 1e-12 * max(abs(a), abs(b), 1.0), (path, a, b)
+    elif isinstance(a, dict) and isinstance(b, dict):
+        assert sorted(a) == sorted(b), (path, sorted(set(a) ^ set(b)))
+        for key in a:
+            _close(a[key], b[key], f"{path}.{key}")
+    elif isinstance(a, list) and isinstance(b, list):
+        assert len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b, strict=True)):
+            _close(x, y, f"{path}[{i}]")
+    else:
+        assert a == b, (path, a, b)
+
+
+def test_the_loop_gives_the_reference_rows_and_trajectories() -> None:
+    """Issue 17: refactoring the trial (tasks, observers, the loop) must not move a row: every
+    kind, controller and carrier, against rows and trajectory digests written before
+    (tests/scenarios/golden.py)."""
+    import json
+
+    from tests.scenarios.golden import CASES, FILE, run_case, trials
+
+    reference = json.loads(FILE.read_text())
+    assert sorted(reference) == sorted(f"{name}/{k}" for name in CASES for k in trials(name))
+    for key, expected in reference.items():
+        name, trial = key.split("/")
+        _close(run_case(name, int(trial)), expected, key)
