@@ -128,7 +128,7 @@ class FingerFlowParams:
         """Parameters from a mapping laid over the defaults (unknown fields are errors)."""
         if not isinstance(data, dict):
             raise ConfigError(f"the parameters must be a mapping, got {data!r}")
-        merged = deep_merge(load_mapping(DEFAULTS), data)
+        merged = layered(load_mapping(DEFAULTS), data)
         f = Fields(merged, "")
         raw_hull = f.raw("hull")
         if isinstance(raw_hull, str):
@@ -178,6 +178,18 @@ class FingerFlowParams:
         )
         f.done()
         return params
+
+
+WHOLE = ("hull", "hand_cage", "power_grasp")  # given whole: a hand's configuration is never merged
+
+
+def layered(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """A parameter mapping over another: deeply merged (``desired_rotation: {angle_deg: 80}``
+    keeps the axis), except the fields of ``WHOLE``, which ``over`` gives whole (a 4-finger
+    hand's ``hand_cage`` must not inherit a fifth finger from the paper's)."""
+    out: dict[str, Any] = deep_merge(base, {k: v for k, v in over.items() if k not in WHOLE})
+    out.update({k: v for k, v in over.items() if k in WHOLE})
+    return out
 
 
 def _finger_vector(f: Fields, key: str) -> Any:

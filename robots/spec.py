@@ -22,8 +22,8 @@ from typing import Any
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow._yaml import ConfigError, Fields, deep_merge, load_mapping
-from fingerflow.params import FINGERS, FingerFlowParams
+from fingerflow._yaml import ConfigError, Fields, load_mapping
+from fingerflow.params import FINGERS, FingerFlowParams, layered
 
 ROBOTS_DIR = Path(__file__).resolve().parent
 FINGER_CONFIGURATIONS = ("hand_cage", "power_grasp")
@@ -152,7 +152,7 @@ class RobotSpec:
 
     def finger_flow_with(self, overrides: dict[str, Any]) -> FingerFlowParams:
         """This robot's Finger Flow file with some fields replaced (a scenario's, a replay's)."""
-        return FingerFlowParams.from_dict(deep_merge(load_mapping(self.finger_flow_file), overrides), base=self.folder)
+        return FingerFlowParams.from_dict(layered(load_mapping(self.finger_flow_file), overrides), base=self.folder)
 
     @property
     def finger_joints(self) -> tuple[str, ...]:

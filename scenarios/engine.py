@@ -18,24 +18,21 @@ whichever engine, worker and order produced it (trial ``k`` draws everything fro
 from __future__ import annotations
 
 import multiprocessing
-import tempfile
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from pathlib import Path
 from typing import Any, Protocol
 
 from fingerflow.scenarios.spec import Scenario
-from fingerflow.scenarios.trial import run_trial
+from fingerflow.scenarios.trial import simulate, trajectory_bytes
 
 TrialResult = tuple[dict[str, Any], bytes]  # the row and the trajectory (.npz) bytes
 
 
 def trial_task(scenario: Scenario, trial: int, observer: Callable[[dict[str, Any]], None] | None = None) -> TrialResult:
-    """Run one trial; return its row and its trajectory file's content."""
-    with tempfile.TemporaryDirectory(prefix="fingerflow-trial-") as folder:
-        row = run_trial(scenario, trial, Path(folder), observer)
-        return row, (Path(folder) / trajectory_name(trial)).read_bytes()
+    """Run one trial; return its row and its trajectory file's content (made in memory)."""
+    row, arrays = simulate(scenario, trial, observer)
+    return row.as_dict(), trajectory_bytes(arrays)
 
 
 def trajectory_name(trial: int) -> str:

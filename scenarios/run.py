@@ -21,7 +21,7 @@ from fingerflow.scenarios.folder import RunFolder
 from fingerflow.scenarios.plots import plot_run
 from fingerflow.scenarios.results import ResultsFile, summarise
 from fingerflow.scenarios.spec import Scenario
-from fingerflow.scenarios.trial import draw_setup
+from fingerflow.scenarios.start import draw_setup
 
 
 def _progress(done: int, total: int, started: float, stream: Any) -> None:

@@ -19,7 +19,7 @@
     sequence: {}                # any field of controllers/sequence.yaml or the robot's sequence.yaml
     torque_source: external     # external: every contact outside the robot (the paper's
                                 # estimate); object: only the object's (ideal sensing)
-    setup: {...}                # the kind's own parameters (see ``SETUPS``)
+    setup: {...}                # the kind's own parameters (its task's setup_defaults, scenarios/tasks/)
 
 Everything but ``kind`` has a default; ``setup`` takes only its kind's fields.
 """
@@ -34,67 +34,32 @@ from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams, SequencePar
 from fingerflow.controllers.params import HERE as CONTROLLERS_DIR
 from fingerflow.robots.scene import Bottle
 from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec, load_spec
+from fingerflow.scenarios.task import TASKS, task_for
 from fingerflow.scenarios.tracker import TrackerParams
 
 from fingerflow._yaml import ConfigError, Fields, deep_merge, load_mapping
 from fingerflow.cage import cylinder_half_length
 from fingerflow.params import FingerFlowParams
 
-KINDS = ("tabletop", "swinging_bottle", "handover", "roly_poly")
 HERE = Path(__file__).resolve().parent
-SHIPPED = {kind: HERE / f"{kind}.yaml" for kind in KINDS}  # one scenario file per kind
+KINDS = ("tabletop", "swinging_bottle", "handover", "roly_poly")  # the shipped kinds, in the paper's order
+SHIPPED = {kind: HERE / f"{kind}.yaml" for kind in KINDS}  # one scenario file per shipped kind
 CONTROLLERS = ("ff", "pbvs", "open_loop_ff")
-START_REGIONS = ("any", "cone", "thumb")
 # What a run may ask for: a mistyped count must not exhaust memory or never end (the paper's
 # largest study has 294 trials, its longest trial lasts seconds).
 MAX_TRIALS = 100_000
 MAX_DURATION_S = 3600.0
 MAX_SEED = 2**63 - 1
+# The object's defaults unless the kind (its task's object_defaults) or the file says otherwise:
+# the paper's ketchup bottle, as robots.scene.Bottle defines it (one source).
+_BOTTLE = Bottle()
+OBJECT = {key: getattr(_BOTTLE, key) for key in ("radius", "height", "mass", "friction", "com_offset", "round_base")}
 
-# Each kind's set-up fields and defaults (lengths in m, speeds in m/s, times in s).
-SETUPS: dict[str, dict[str, Any]] = {
-    "tabletop": {
-        "table_heights": [0.9, 1.0, 1.1],  # Sec. 6.1
-        "grid": 9,  # 9 x 9 positions on the table
-        "grid_span": 0.3,  # half-width of the grid [m]
-        "table_centre": [0.45, 0.05],  # [m] in the world, in reach of the right arm
-        "start_distance": [0.25, 0.45],  # hand-object distance at the start [m]
-    },
-    "swinging_bottle": {
-        "rope_length": 0.5,  # [m]
-        "max_speed": 0.8,  # disturbances keep the bottle below this speed [m/s]
-        "push_interval": [0.5, 1.5],  # time between pushes [s]
-        "start_distance": [0.3, 0.45],
-    },
-    "handover": {
-        "mode": "cooperative",  # cooperative | adversarial
-        "release_delay": 0.2,  # the human lets go this long after the grasp is confirmed [s]
-        "evasion_speed": 0.3,  # adversarial moves [m/s]
-        "start_distance": [0.3, 0.45],
-    },
-    "roly_poly": {
-        "side": "both",  # palmar | dorsal | both (the hand's side facing the object at the start)
-        "initial_speed": [0.1, 0.4],  # horizontal speed given to the cylinder [m/s]
-        "start_distance": [0.25, 0.4],
-        # where in {H} the object starts: anywhere on the chosen side; "cone": in D_0, the cone
-        # above the palm where the flow is linear (Table 3); "thumb": outside D_0 within
-        # thumb_sector [deg] of the hull's thumb knot, where the reach risks a thumb
-        # collision (Table 4). Both are judged on the robot's own hull in the hand cage.
-        "start_region": "any",
-        "thumb_sector": 45.0,
-        # a pedestal under the cylinder, at the height of its base: small, so that the arm
-        # reaching around it from below (dorsal starts) does not run into its top
-        "table_radius": 0.1,
-    },
-}
 
-# The object of each kind unless the file says otherwise: the paper's ketchup bottle; the
-# simulation study's roly-poly is a cylinder on a hemispherical base with its centre of mass
-# below the hemisphere's centre (1.5 cm above its bottom), so a push makes it rock and it rights
-# itself instead of toppling (the paper gives no dimensions; these are ours).
-OBJECT_DEFAULTS: dict[str, dict[str, float]] = {
-    "roly_poly": {"radius": 0.03, "height": 0.2, "mass": 0.4, "friction": 0.8, "com_offset": -0.085, "round_base": 1},
-}
+def kinds() -> tuple[str, ...]:
+    """The registered scenario kinds (``scenarios/tasks/`` and any registered since)."""
+    task_for("tabletop")  # registers the shipped kinds
+    return (*KINDS, *(k for k in TASKS if k not in KINDS))
 
 
 @dataclass(frozen=True)
@@ -160,17 +125,12 @@ def _whole(f: Fields, key: str, default: int, minimum: int, maximum: int | None 
 
 
 def _setup(kind: str, data: Any) -> dict[str, Any]:
-    defaults = SETUPS[kind]
+    task = task_for(kind)
     f = Fields(data if data is not None else {}, "setup")
     out: dict[str, Any] = {}
-    for key, default in defaults.items():
+    for key, default in task.setup_defaults.items():
         if isinstance(default, str):
-            choices = {
-                "mode": ("cooperative", "adversarial"),
-                "side": ("palmar", "dorsal", "both"),
-                "start_region": START_REGIONS,
-            }[key]
-            out[key] = f.text(key, choices, default)
+            out[key] = f.text(key, task.choices[key], default)
         elif isinstance(default, list):
             out[key] = [float(v) for v in f.vector(key, len(default), default)]
             if key in ("start_distance", "push_interval", "initial_speed") and not 0 <= out[key][0] <= out[key][1]:
@@ -190,65 +150,12 @@ def load_scenario(path: str | Path) -> Scenario:
 
 
 def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenario:
+    """A scenario from a mapping (a file's content); every error names the field."""
     f = Fields(data, "")
-    kind = f.text("kind", KINDS)
+    kind = f.text("kind", kinds())
     robot = _robot(f.raw("robot", "neodavid"))
-
-    o = Fields(f.raw("object", {}), "object")
-    defaults = {"radius": 0.025, "height": 0.3, "mass": 0.5, "friction": 0.8, "com_offset": 0.0, "round_base": 0}
-    defaults.update(OBJECT_DEFAULTS.get(kind, {}))
-    values = {
-        key: o.number(key, default, minimum=None if key == "com_offset" else 0.0, exclusive=key != "com_offset")
-        for key, default in defaults.items()
-        if key != "round_base"
-    }
-    round_base = o.flag("round_base", bool(defaults["round_base"]))
-    hand_friction = (
-        None if o.raw("hand_friction", None) is None else o.number("hand_friction", minimum=0.0, exclusive=True)
-    )
-    o.done()
-    try:
-        bottle = Bottle(
-            radius=values["radius"],
-            height=values["height"],
-            mass=values["mass"],
-            friction=values["friction"],
-            com_offset=values["com_offset"],
-            round_base=round_base,
-            hand_friction=hand_friction,
-        )
-    except ValueError as error:
-        raise ConfigError(f"object: {error}") from error
-
-    c = Fields(f.raw("controller", {}), "controller")
-    ik = IKParams.from_dict(deep_merge(load_mapping(CONTROLLERS_DIR / "ik.yaml"), _mapping(c, "ik")), "controller.ik")
-    # over the robot's own file, itself over the paper's values; r_o is the object's radius
-    # and L its axis' half-length as a capsule (Assumption 1: the tracker knows the object)
-    # unless the file says otherwise
-    given = _mapping(c, "finger_flow")
-    radius = given.get("object_radius", bottle.radius)
-    half_length = cylinder_half_length(bottle.height, radius) if isinstance(radius, (int, float)) else 0.0
-    overrides = {"object_radius": bottle.radius, "object_half_length": half_length, **given}
-    try:
-        finger_flow = robot.finger_flow_with(overrides)
-    except ConfigError as error:
-        raise ConfigError(f"controller.finger_flow.{error}") from error
-    controller = ControllerSpec(
-        kind=c.text("kind", CONTROLLERS, "ff"),
-        rate_hz=c.number("rate_hz", CONTROL_RATE_HZ, minimum=1.0, maximum=10000.0),
-        ik=ik,
-        finger_flow=finger_flow,
-        object_velocity=c.flag("object_velocity", False),
-    )
-    c.done()
-    plant_rate = 1.0 / robot.plant.timestep
-    ratio = plant_rate / controller.rate_hz
-    if abs(ratio - round(ratio)) > 1e-9:
-        raise ConfigError(
-            f"controller.rate_hz: the plant steps at {plant_rate:g} Hz, so the rate must divide it, "
-            f"got {controller.rate_hz:g}"
-        )
-
+    bottle = _object(f.raw("object", {}), kind)
+    controller = _controller(Fields(f.raw("controller", {}), "controller"), robot, bottle)
     tracker = TrackerParams.from_dict(f.raw("tracker", {}))
     sequence = SequenceParams.for_robot(robot, _mapping(f, "sequence"))
     output = Path(str(f.raw("output", f"results/{name}")))
@@ -272,6 +179,66 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
 
 
 ROBOTS = ("neodavid", "allegro_xarm7")
+
+
+def _object(raw: Any, kind: str) -> Bottle:
+    """The ``object`` mapping over the kind's defaults, over the paper's bottle."""
+    o = Fields(raw, "object")
+    defaults = {**OBJECT, **task_for(kind).object_defaults}
+    values = {
+        key: o.number(key, default, minimum=None if key == "com_offset" else 0.0, exclusive=key != "com_offset")
+        for key, default in defaults.items()
+        if key != "round_base"
+    }
+    round_base = o.flag("round_base", bool(defaults["round_base"]))
+    hand_friction = (
+        None if o.raw("hand_friction", None) is None else o.number("hand_friction", minimum=0.0, exclusive=True)
+    )
+    o.done()
+    try:
+        return Bottle(
+            radius=values["radius"],
+            height=values["height"],
+            mass=values["mass"],
+            friction=values["friction"],
+            com_offset=values["com_offset"],
+            round_base=round_base,
+            hand_friction=hand_friction,
+        )
+    except ValueError as error:
+        raise ConfigError(f"object: {error}") from error
+
+
+def _controller(c: Fields, robot: RobotSpec, bottle: Bottle) -> ControllerSpec:
+    """The ``controller`` mapping: its kind, rate (dividing the plant's), IK and Finger Flow
+    (over the robot's own file, itself over the paper's values; ``r_o`` is the object's radius
+    and ``L`` its axis' half-length as a capsule, Assumption 1: the tracker knows the object,
+    unless the file says otherwise)."""
+    ik = IKParams.from_dict(deep_merge(load_mapping(CONTROLLERS_DIR / "ik.yaml"), _mapping(c, "ik")), "controller.ik")
+    given = _mapping(c, "finger_flow")
+    radius = given.get("object_radius", bottle.radius)
+    half_length = cylinder_half_length(bottle.height, radius) if isinstance(radius, (int, float)) else 0.0
+    overrides = {"object_radius": bottle.radius, "object_half_length": half_length, **given}
+    try:
+        finger_flow = robot.finger_flow_with(overrides)
+    except ConfigError as error:
+        raise ConfigError(f"controller.finger_flow.{error}") from error
+    controller = ControllerSpec(
+        kind=c.text("kind", CONTROLLERS, "ff"),
+        rate_hz=c.number("rate_hz", CONTROL_RATE_HZ, minimum=1.0, maximum=10000.0),
+        ik=ik,
+        finger_flow=finger_flow,
+        object_velocity=c.flag("object_velocity", False),
+    )
+    c.done()
+    plant_rate = 1.0 / robot.plant.timestep
+    ratio = plant_rate / controller.rate_hz
+    if abs(ratio - round(ratio)) > 1e-9:
+        raise ConfigError(
+            f"controller.rate_hz: the plant steps at {plant_rate:g} Hz, so the rate must divide it, "
+            f"got {controller.rate_hz:g}"
+        )
+    return controller
 
 
 def _robot(raw: Any) -> RobotSpec:

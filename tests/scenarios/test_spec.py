@@ -50,7 +50,7 @@ def test_the_limits_hold_for_every_way_of_building_a_scenario(tmp_path: Path) ->
 def test_a_tabletop_out_of_reach_blames_the_table_not_the_distance(tmp_path: Path) -> None:
     """Issue 16: ``table_centre: [5, 5]`` was blamed on ``setup.start_distance``."""
     from fingerflow.robots.pinocchio_model import PinocchioRobot
-    from fingerflow.scenarios.trial import draw_setup
+    from fingerflow.scenarios.start import draw_setup
 
     data = yaml.safe_load(SHIPPED["tabletop"].read_text())
     data["setup"] = {"table_centre": [5.0, 5.0]}

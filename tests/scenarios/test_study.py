@@ -14,8 +14,8 @@ import pytest
 import yaml
 from fingerflow.scenarios.engine import DaskCluster
 from fingerflow.scenarios.results import ResultsFile
+from fingerflow.scenarios.start import start_region_test
 from fingerflow.scenarios.study import STUDIES, load_study, run_study
-from fingerflow.scenarios.trial import start_region_test
 
 from fingerflow._yaml import ConfigError
 from fingerflow.cli import main

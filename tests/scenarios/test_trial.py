@@ -170,7 +170,7 @@ def test_an_unlocked_wrist_gives_a_seven_joint_arm_that_runs(tmp_path: Path) -> 
 @pytest.mark.parametrize("region", ["cone", "thumb"])
 def test_starts_are_drawn_in_the_requested_region(region: str, tmp_path: Path) -> None:
     from fingerflow.robots.pinocchio_model import PinocchioRobot
-    from fingerflow.scenarios.trial import draw_setup, hand_start_x, start_region_test
+    from fingerflow.scenarios.start import draw_setup, hand_start_x, start_region_test
 
     from fingerflow.flow import Region, semi_tangent_flow
     from fingerflow.hull import HandHull

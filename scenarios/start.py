@@ -1,0 +1,208 @@
+"""A trial's start, drawn from its seed: the arm's posture, the object placed by the
+scenario's kind (``scenarios/tasks/``), checked within the arm's reach, in view, clear of
+the hand, on the requested side and in the requested start region.
+
+Trial ``k`` draws from the seed ``[seed, k]``, so its start is the same whichever worker
+draws it, and every rung of the ladder study (the arm, a floating hand) starts from the same
+hand pose: the start is always judged on the arm.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from fingerflow.robots.pinocchio_model import PinocchioRobot
+from fingerflow.robots.plant import Plant
+from fingerflow.robots.scene import Scene
+from fingerflow.scenarios.spec import Scenario
+from fingerflow.scenarios.task import Draw, Placement, task_for
+
+from fingerflow._checks import FloatArray
+from fingerflow.flow import Region, semi_tangent_flow
+from fingerflow.hull import HandHull
+
+
+@dataclass
+class Setup:
+    """A trial's drawn start: the arm (active joints), the scene, the start side."""
+
+    q_arm: FloatArray
+    scene: Scene
+    region: str  # palmar | dorsal
+    bottle_velocity: FloatArray  # initial linear velocity of the object [m/s]
+    pushes: list[tuple[float, FloatArray]]  # (time [s], velocity change [m/s]) of disturbances
+    holder_path: list[tuple[float, FloatArray]]  # (time, holder position) waypoints (handover)
+
+
+def trial_rng(scenario: Scenario, trial: int) -> np.random.Generator:
+    """Trial ``trial``'s generator: the seed ``[seed, trial]``."""
+    return np.random.default_rng([scenario.seed, trial])
+
+
+def _hand_pose(robot: PinocchioRobot, q_active: FloatArray) -> FloatArray:
+    q = robot.spec.home()
+    q[: len(q_active)] = q_active
+    return robot.frame_pose(q, "hand")
+
+
+def _object_in_world(hand: FloatArray, x_hand: FloatArray) -> FloatArray:
+    out: FloatArray = hand[:3, :3] @ x_hand + hand[:3, 3]
+    return out
+
+
+_REACH: dict[str, tuple[FloatArray, float]] = {}
+
+
+def arm_reach(robot: PinocchioRobot, samples: int = 2000) -> tuple[FloatArray, float]:
+    """The first active joint's position and the farthest the hand frame gets from it [m]
+    (sampled once per robot and process)."""
+    if robot.spec.name in _REACH:
+        return _REACH[robot.spec.name]
+    rng = np.random.default_rng(0)
+    lim = robot.limits()
+    joint = robot.full.model.getJointId(robot.spec.arm_active[0])
+    reach, origin = 0.0, np.zeros(3)
+    for q in rng.uniform(lim.lower, lim.upper, (samples, robot.nq_full)):
+        robot.forward(q)
+        origin = robot.full.data.oMi[joint].translation.copy()
+        reach = max(reach, float(np.linalg.norm(robot.pose("hand")[:3, 3] - origin)))
+    _REACH[robot.spec.name] = (origin, reach)
+    return origin, reach
+
+
+def start_region_test(scenario: Scenario) -> Callable[[FloatArray], bool]:
+    """Whether an object centre ``x`` [m] in ``{H}`` lies in the scenario's
+    ``setup.start_region`` (``any``, ``cone`` or ``thumb``, see ``scenarios/tasks/roly_poly.py``).
+
+    ``cone`` is ``D_0`` (the flow's :attr:`Region.CONE`, Eq. (3), Fig. 29 (a)); ``thumb`` is
+    outside ``D_0`` with the meridian angle ``α`` within ``thumb_sector`` of the hull's
+    ``thumb`` knot. Both are judged on the robot's *own* hull in the hand cage with the
+    scenario's flow and ``r_o``, so cells that vary the hull (Table 4) share their starts.
+    """
+    region = scenario.setup.get("start_region", "any")
+    if region == "any":
+        return lambda x: True
+    params = scenario.controller.finger_flow
+    own = scenario.robot.finger_flow_with({}).hull
+    hull = HandHull(own, params.hand_cage, params.object_radius)
+    thumbs = [k.alpha for k in own.knots if k.name == "thumb"]
+    if region == "thumb" and not thumbs:
+        raise ValueError(
+            f"setup.start_region: 'thumb' needs a hull knot named 'thumb', got {[k.name for k in own.knots]}"
+        )
+    sector = math.radians(scenario.setup.get("thumb_sector", 45.0))
+
+    def inside(x: FloatArray) -> bool:
+        in_cone = bool(semi_tangent_flow(hull, x[None, :], params.flow).region[0] == Region.CONE)
+        if region == "cone":
+            return in_cone
+        alpha = math.atan2(float(x[1]), float(x[0]))
+        return not in_cone and abs(_angle(alpha - thumbs[0])) <= sector
+
+    return inside
+
+
+def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int = 400) -> Setup:
+    """Draw the trial's start; resample until the object is within the arm's reach, in view,
+    clear of the hand, on the requested side and in the requested start region (draws
+    outside the region are cheap and do not count as tries). Raises ``ValueError`` if none
+    is found, counting why each draw failed by the fields that decide it."""
+    rng = trial_rng(scenario, trial)
+    in_region = start_region_test(scenario)
+    task = task_for(scenario.kind)
+    shoulder, reach = arm_reach(robot)
+    attractor = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
+    rejected: Counter[str] = Counter()
+    misses = attempt = 0  # draws outside the start region; tries
+    while attempt < tries and misses < 100 * tries:
+        q, side = _draw_posture(robot, scenario, rng)
+        hand = _hand_pose(robot, q)
+        direction = rng.normal(size=3)
+        direction /= np.linalg.norm(direction)
+        if (direction[2] > 0) != (side == "palmar"):
+            direction[2] = -direction[2]
+        x_hand = attractor + direction * rng.uniform(*scenario.setup["start_distance"])
+        if not in_region(x_hand):
+            misses += 1
+            continue
+        attempt += 1
+        placed = task.place(Draw(scenario, trial, rng, hand, _object_in_world(hand, x_hand), scenario.bottle))
+        if isinstance(placed, str):
+            rejected[placed] += 1
+            continue
+        why = _unreachable(robot, scenario, placed, q, shoulder, reach)
+        if why:
+            rejected[why] += 1
+            continue
+        scene = Scene(table=placed.table, bottle=placed.bottle, **placed.scene_options)
+        return Setup(q, scene, placed.side or side, placed.velocity, placed.pushes, placed.holder_path)
+    if misses:
+        rejected["outside setup.start_region"] = misses
+    why = "; ".join(f"{count} {reason}" for reason, count in rejected.most_common())
+    raise ValueError(
+        f"scenario {scenario.name!r}, trial {trial}: found no start within the arm's reach, in view, clear "
+        f"of the hand and in the start region; of the draws: {why}"
+    )
+
+
+def _draw_posture(robot: PinocchioRobot, scenario: Scenario, rng: np.random.Generator) -> tuple[FloatArray, str]:
+    """The arm's start (its active joints, [rad]) around home, and the side facing the object.
+    The robot's own active joints are drawn; unlocked ones start at their locked values, so a
+    7-joint arm starts from the same hand poses as the 5-joint one."""
+    spec = robot.spec
+    lim = robot.limits()
+    n = len(spec.arm_active)
+    lo, hi = lim.lower[:n], lim.upper[:n]
+    q = spec.home()[:n].copy()
+    drawn = n - len(spec.unlocked)
+    q[:drawn] = np.clip(q[:drawn] + rng.uniform(-0.5, 0.5, drawn) * 0.6 * (hi - lo)[:drawn] / 2, lo[:drawn], hi[:drawn])
+    side = scenario.setup.get("side", "both")
+    if side == "both":
+        side = "palmar" if rng.random() < 0.5 else "dorsal"
+    return q, side
+
+
+def _unreachable(
+    robot: PinocchioRobot, scenario: Scenario, placed: Placement, q: FloatArray, shoulder: FloatArray, reach: float
+) -> str | None:
+    """Why a placement cannot start a trial (beyond the arm's reach, the hand not clear of the
+    scene or the object out of view), or ``None``."""
+    if float(np.linalg.norm(np.asarray(placed.bottle.position) - shoulder)) > reach:
+        placed_by = "setup.table_centre and setup.grid_span" if scenario.kind == "tabletop" else "setup.start_distance"
+        return f"object beyond the arm's reach of {reach:.2f} m ({placed_by})"
+    scene = Scene(table=placed.table, bottle=placed.bottle, **placed.scene_options)
+    if not _clear_start(robot.spec, scene, q):
+        return "hand not clear of the scene or object out of view"
+    return None
+
+
+def _clear_start(spec: Any, scene: Scene, q_arm: FloatArray) -> bool:
+    """Whether the arm at ``q_arm`` keeps the hand clear of the scene and sees the object;
+    judged on the arm whatever carries the hand in the trial, so every rung of the ladder
+    study starts from the same hand poses."""
+    plant = Plant(spec.with_plant(mount="arm"), scene)
+    q = spec.home()
+    q[: len(q_arm)] = q_arm
+    plant.reset(q)
+    for c in plant.data.contact[: plant.data.ncon]:
+        bodies = {plant.model.body(plant.model.geom_bodyid[g]).name for g in (c.geom1, c.geom2)}
+        if not bodies <= {"bottle", "table"} and c.dist < 0.01:
+            return False
+    return plant.sees("bottle")
+
+
+def hand_start_x(setup: Setup, robot: PinocchioRobot, scenario: Scenario) -> FloatArray:
+    """The object's start position in the start hand frame [m]."""
+    hand = _hand_pose(robot, setup.q_arm)
+    assert setup.scene.bottle is not None
+    out: FloatArray = hand[:3, :3].T @ (np.asarray(setup.scene.bottle.position) - hand[:3, 3])
+    return out
+
+
+def _angle(a: float) -> float:
+    return float((a + math.pi) % (2 * math.pi) - math.pi) if math.isfinite(a) else 0.0

@@ -1,0 +1,54 @@
+"""Experiment 3 (Sec. 6.3): a human hands the bottle over (cooperative) or keeps it away
+(adversarial); the human's hand is a mocap body holding the bottle by a weld."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any, ClassVar
+
+import numpy as np
+from fingerflow.scenarios.task import Draw, Episode, Placement, Task, register
+
+from fingerflow._checks import FloatArray
+
+
+@register
+class Handover(Task):
+    kind = "handover"
+    setup_defaults: ClassVar[dict[str, Any]] = {
+        "mode": "cooperative",  # cooperative | adversarial
+        "release_delay": 0.2,  # the human lets go this long after the grasp is confirmed [s]
+        "evasion_speed": 0.3,  # adversarial moves [m/s]
+        "start_distance": [0.3, 0.45],
+    }
+    choices: ClassVar[dict[str, tuple[str, ...]]] = {"mode": ("cooperative", "adversarial")}
+
+    def place(self, draw: Draw) -> Placement | str:
+        scenario, rng, hand, centre, bottle = draw.scenario, draw.rng, draw.hand, draw.centre, draw.bottle
+        setup = scenario.setup
+        attractor = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
+        goal = hand[:3, :3] @ (attractor + np.array([0.0, 0.0, 0.08])) + hand[:3, 3]
+        speed = 0.15 if setup["mode"] == "cooperative" else setup["evasion_speed"]
+        path: list[tuple[float, FloatArray]] = []
+        t, here = 0.0, centre.copy()
+        while t < scenario.duration:
+            spread = 0.01 if setup["mode"] == "cooperative" else 0.12
+            target = goal + rng.normal(size=3) * spread
+            t += max(0.3, float(np.linalg.norm(target - here)) / speed)
+            path.append((t, target))
+            here = target
+        if not 0.7 < centre[2] < 1.5:
+            return "object not 0.7-1.5 m above the floor (setup.start_distance)"
+        return Placement(
+            bottle=replace(bottle, position=tuple(centre)), holder_path=path, scene_options={"holder": True}
+        )
+
+    def disturb(self, episode: Episode, t: float, speed: float, confirmed: float | None) -> None:
+        scenario = episode.scenario
+        plant = episode.plant
+        if confirmed is not None and not episode.released and t >= confirmed + scenario.setup["release_delay"]:
+            plant.release("hold")
+            episode.released = True
+        while episode.holder_path and episode.holder_path[0][0] <= t:
+            episode.holder_target = episode.holder_path.pop(0)[1]
+        plant.move_mocap("holder", episode.holder_target, 0.3 * episode.dt)

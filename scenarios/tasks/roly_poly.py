@@ -1,0 +1,65 @@
+"""The simulation study (Sec. 6.4): a roly-poly cylinder on a small pedestal, given a random
+horizontal velocity, rocking and righting itself."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from typing import Any, ClassVar
+
+import numpy as np
+from fingerflow.robots.scene import Table
+from fingerflow.scenarios.task import Draw, Placement, Task, register, upright
+
+from fingerflow._checks import FloatArray
+
+
+@register
+class RolyPoly(Task):
+    kind = "roly_poly"
+    setup_defaults: ClassVar[dict[str, Any]] = {
+        "side": "both",  # palmar | dorsal | both (the hand's side facing the object at the start)
+        "initial_speed": [0.1, 0.4],  # horizontal speed given to the cylinder [m/s]
+        "start_distance": [0.25, 0.4],
+        # where in {H} the object starts: anywhere on the chosen side; "cone": in D_0, the cone
+        # above the palm where the flow is linear (Table 3); "thumb": outside D_0 within
+        # thumb_sector [deg] of the hull's thumb knot, where the reach risks a thumb
+        # collision (Table 4). Both are judged on the robot's own hull in the hand cage.
+        "start_region": "any",
+        "thumb_sector": 45.0,
+        # a pedestal under the cylinder, at the height of its base: small, so that the arm
+        # reaching around it from below (dorsal starts) does not run into its top
+        "table_radius": 0.1,
+    }
+    choices: ClassVar[dict[str, tuple[str, ...]]] = {
+        "side": ("palmar", "dorsal", "both"),
+        "start_region": ("any", "cone", "thumb"),
+    }
+    # a cylinder on a hemispherical base with its centre of mass below the hemisphere's centre
+    # (1.5 cm above its bottom), so a push makes it rock and it rights itself instead of
+    # toppling (the paper gives no dimensions; these are ours)
+    object_defaults: ClassVar[dict[str, float]] = {
+        "radius": 0.03,
+        "height": 0.2,
+        "mass": 0.4,
+        "friction": 0.8,
+        "com_offset": -0.085,
+        "round_base": 1,
+    }
+
+    def place(self, draw: Draw) -> Placement | str:
+        scenario, rng, centre, bottle = draw.scenario, draw.rng, draw.centre, draw.bottle
+        height = float(centre[2] - bottle.height / 2)
+        if not 0.6 < height < 1.3:
+            return "object's base not 0.6-1.3 m above the floor (setup.start_distance)"
+        table = Table(
+            position=(float(centre[0]), float(centre[1])), height=height, radius=scenario.setup["table_radius"]
+        )
+        angle = rng.uniform(0, 2 * np.pi)
+        speed = rng.uniform(*scenario.setup["initial_speed"])
+        velocity = speed * np.array([math.cos(angle), math.sin(angle), 0.0])
+        placed = replace(bottle, position=tuple(centre + np.array([0, 0, 1e-4])))
+        return Placement(bottle=placed, table=table, velocity=velocity)
+
+    def knocked_over(self, pose: FloatArray) -> bool:
+        return not upright(pose)

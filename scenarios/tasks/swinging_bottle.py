@@ -1,0 +1,51 @@
+"""Experiment 2 (Sec. 6.2): a bottle swinging on a rope, pushed at random times."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any, ClassVar
+
+import numpy as np
+from fingerflow.scenarios.task import Draw, Episode, Placement, Task, register
+
+from fingerflow._checks import FloatArray
+
+
+@register
+class SwingingBottle(Task):
+    kind = "swinging_bottle"
+    setup_defaults: ClassVar[dict[str, Any]] = {
+        "rope_length": 0.5,  # [m]
+        "max_speed": 0.8,  # disturbances keep the bottle below this speed [m/s]
+        "push_interval": [0.5, 1.5],  # time between pushes [s]
+        "start_distance": [0.3, 0.45],
+    }
+
+    def place(self, draw: Draw) -> Placement | str:
+        scenario, rng, centre, bottle = draw.scenario, draw.rng, draw.centre, draw.bottle
+        setup = scenario.setup
+        top = centre + np.array([0, 0, bottle.height / 2])
+        anchor = top + np.array([*rng.normal(size=2) * 0.1, setup["rope_length"]])
+        pushes: list[tuple[float, FloatArray]] = []
+        t = 0.0
+        while t < scenario.duration:
+            t += rng.uniform(*setup["push_interval"])
+            kick = rng.normal(size=3) * np.array([1.0, 1.0, 0.2])
+            pushes.append((t, kick / np.linalg.norm(kick) * rng.uniform(0.2, 1.0) * setup["max_speed"]))
+        if not 0.7 < centre[2] < 1.5:
+            return "object not 0.7-1.5 m above the floor (setup.start_distance)"
+        hung = replace(
+            bottle,
+            position=tuple(centre),
+            rope_anchor=tuple(anchor),
+            rope_length=float(np.linalg.norm(anchor - top)),
+        )
+        return Placement(bottle=hung, pushes=pushes)
+
+    def disturb(self, episode: Episode, t: float, speed: float, confirmed: float | None) -> None:
+        scenario = episode.scenario
+        pushes = episode.pushes
+        while pushes and pushes[0][0] <= t:  # a push due while the bottle is at its top speed is skipped
+            kick = pushes.pop(0)[1]
+            if speed < scenario.setup["max_speed"]:
+                episode.plant.push(kick)

@@ -1,0 +1,67 @@
+"""Scenario kinds as tasks (scenarios/task.py): a new kind is one class, here in the test
+folder alone, and the shared loop runs it."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy as np
+import pytest
+from fingerflow.robots.scene import Table
+from fingerflow.scenarios.spec import kinds, scenario_from_dict
+from fingerflow.scenarios.task import TASKS, Draw, Episode, Placement, Task, register, task_for
+from fingerflow.scenarios.trial import run_trial
+
+
+class StillOnAPedestal(Task):
+    """A toy kind: the object stands still on a pedestal where the start puts it; the hook
+    counts the ticks it was called on."""
+
+    kind = "toy_still"
+    setup_defaults: ClassVar[dict[str, Any]] = {"start_distance": [0.25, 0.35], "pedestal_radius": 0.05}
+    ticks = 0
+
+    def place(self, draw: Draw) -> Placement | str:
+        scenario, centre, bottle = draw.scenario, draw.centre, draw.bottle
+        base = float(centre[2] - bottle.height / 2)
+        if not 0.6 < base < 1.3:
+            return "pedestal not 0.6-1.3 m high (setup.start_distance)"
+        table = Table(
+            position=(float(centre[0]), float(centre[1])), height=base, radius=scenario.setup["pedestal_radius"]
+        )
+        return Placement(bottle=replace(bottle, position=tuple(centre + np.array([0, 0, 1e-4]))), table=table)
+
+    def disturb(self, episode: Episode, t: float, speed: float, confirmed: float | None) -> None:
+        type(self).ticks += 1
+
+
+@pytest.fixture
+def toy() -> Any:
+    register(StillOnAPedestal)
+    yield TASKS["toy_still"]
+    del TASKS["toy_still"]
+
+
+def test_a_kind_defined_in_the_test_folder_runs_in_the_shared_loop(toy: Task, tmp_path: Path) -> None:
+    assert "toy_still" in kinds() and task_for("toy_still") is toy
+    scenario = scenario_from_dict({"kind": "toy_still", "duration": 0.3, "setup": {"pedestal_radius": 0.04}}, tmp_path)
+    assert scenario.setup == {"start_distance": [0.25, 0.35], "pedestal_radius": 0.04}
+    StillOnAPedestal.ticks = 0
+    row = run_trial(scenario, 0, tmp_path / "trajectories")
+    assert row["simulated_s"] == pytest.approx(0.3, abs=0.002) and StillOnAPedestal.ticks == 300
+    start = np.asarray(row["start_x"]) - [0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height]
+    assert 0.25 - 1e-9 <= float(np.linalg.norm(start)) <= 0.35 + 1e-9  # the kind's setup.start_distance
+    assert (tmp_path / "trajectories" / "trial_00000.npz").exists()
+    with pytest.raises(ValueError, match=r"setup.colour: unknown field"):
+        scenario_from_dict({"kind": "toy_still", "setup": {"colour": "red"}}, tmp_path)
+
+
+def test_an_unregistered_kind_is_named(tmp_path: Path) -> None:
+    with pytest.raises(
+        ValueError, match=r"kind: must be one of \['tabletop', 'swinging_bottle', 'handover', 'roly_poly'"
+    ):
+        scenario_from_dict({"kind": "toy_still"}, tmp_path)
+    with pytest.raises(ValueError, match="a task needs a kind"):
+        register(Task)
