@@ -28,15 +28,16 @@ CONTROL_RATE_HZ = 1000.0
 class IKParams:
     """The differential IK (see ``controllers/ik.yaml`` for the meaning and units)."""
 
-    solver: str = "daqp"
-    orientation_weight: float = 1.0
-    posture_weight: float = 1e-3
-    posture_gain: float = 1.0
-    damping: float = 1e-8
-    limit_margin: float = 0.02
-    velocity_scale: float = 1.0
-    singular_value_min: float = 1e-4
-    scale_min: float = 0.05
+    # no defaults here: the one source of every default is controllers/ik.yaml (IKParams.default())
+    solver: str
+    orientation_weight: float
+    posture_weight: float
+    posture_gain: float
+    damping: float
+    limit_margin: float
+    velocity_scale: float
+    singular_value_min: float
+    scale_min: float
 
     @staticmethod
     def default() -> IKParams:
@@ -48,25 +49,28 @@ class IKParams:
 
     @staticmethod
     def from_dict(data: Any, where: str = "ik") -> IKParams:
+        """Fields over ``controllers/ik.yaml``'s (unknown fields are errors)."""
         if isinstance(data, dict) and "dt" in data:
             raise ConfigError(
                 f"{where}.dt: the IK's period is the control period (controller.rate_hz), not a field of its own; "
                 f"remove it (got {data['dt']!r})"
             )
-        f = Fields(data, where)
-        solver = f.raw("solver", "daqp")
+        if not isinstance(data, dict):
+            raise ConfigError(f"{where}: must be a mapping, got {data!r}")
+        f = Fields(deep_merge(load_mapping(HERE / "ik.yaml"), data), where)
+        solver = f.raw("solver")
         if not isinstance(solver, str) or not solver:
             raise ConfigError(f"{f.where('solver')}: must be a solver name, got {solver!r}")
         params = IKParams(
             solver=solver,
-            orientation_weight=f.number("orientation_weight", 1.0, minimum=0.0),
-            posture_weight=f.number("posture_weight", 1e-3, minimum=0.0),
-            posture_gain=f.number("posture_gain", 1.0, minimum=0.0),
-            damping=f.number("damping", 1e-8, minimum=0.0, exclusive=True),
-            limit_margin=f.number("limit_margin", 0.02, minimum=0.0),
-            velocity_scale=f.number("velocity_scale", 1.0, minimum=0.0, exclusive=True, maximum=1.0),
-            singular_value_min=f.number("singular_value_min", 1e-4, minimum=0.0, exclusive=True),
-            scale_min=f.number("scale_min", 0.05, minimum=0.0, maximum=1.0),
+            orientation_weight=f.number("orientation_weight", minimum=0.0),
+            posture_weight=f.number("posture_weight", minimum=0.0),
+            posture_gain=f.number("posture_gain", minimum=0.0),
+            damping=f.number("damping", minimum=0.0, exclusive=True),
+            limit_margin=f.number("limit_margin", minimum=0.0),
+            velocity_scale=f.number("velocity_scale", minimum=0.0, exclusive=True, maximum=1.0),
+            singular_value_min=f.number("singular_value_min", minimum=0.0, exclusive=True),
+            scale_min=f.number("scale_min", minimum=0.0, maximum=1.0),
         )
         f.done()
         return params

@@ -69,7 +69,8 @@ class Region(IntEnum):
 
 @dataclass(frozen=True)
 class FlowParams:
-    """Parameters of the translational flow (Table D.9 defaults).
+    """Parameters of the translational flow (Table D.9's values in
+    ``fingerflow/data/finger_flow.yaml``, the one source of the defaults).
 
     Attributes:
         a1, a3: ``A = diag(a1, a1, a3)`` [1/s] (Eq. (10)), ``a1 ≥ a3 > 0`` (Eq. (4)).
@@ -89,16 +90,18 @@ class FlowParams:
             hull toward the opening instead of stalling).
     """
 
-    a1: float = 5.0
-    a3: float = 3.0
-    attractor_height: float = 0.02
-    sigma1: float = 0.01
-    gamma0: float = 150.0
-    eta_form: str = "renormalised"
-    s1_continuity: str = "blend"
-    s1_blend: float = 1.0
-    barrier: float = 0.001
-    inside: str = "stop"
+    # no defaults here: the one source of every default is fingerflow/data/finger_flow.yaml
+    # (FingerFlowParams.default().flow)
+    a1: float
+    a3: float
+    attractor_height: float
+    sigma1: float
+    gamma0: float
+    eta_form: str
+    s1_continuity: str
+    s1_blend: float
+    barrier: float
+    inside: str
 
     def __post_init__(self) -> None:
         if not self.a1 >= self.a3 > 0.0:

@@ -1,8 +1,9 @@
-"""Parameters of Finger Flow (Table D.9 defaults), loaded from YAML and validated."""
+"""Parameters of Finger Flow, loaded from YAML over ``fingerflow/data/finger_flow.yaml`` (Table
+D.9's values: the one source of every default) and validated by the types themselves."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -57,20 +58,21 @@ class FingerFlowParams:
             twist is scaled down by one factor (a safety bound of ours).
     """
 
-    flow: FlowParams = field(default_factory=FlowParams)
-    hull: HullParams = field(default_factory=HullParams.default)
-    object_radius: float = 0.025
-    object_extent: str = "point"
-    object_half_length: float = 0.0
-    desired_rotation: FloatArray = field(default_factory=lambda: axis_angle(np.array([1.0, 0, 0]), np.pi / 2))
-    stiffness: FloatArray = field(default_factory=lambda: np.full(3, 20.0))
-    object_symmetry: str = "none"
-    finger_gain: FloatArray = field(default_factory=lambda: np.array([80.0, 1.0, 260.0]))
-    hand_cage: FloatArray = field(default_factory=lambda: np.zeros(20))
-    power_grasp: FloatArray = field(default_factory=lambda: np.zeros(20))
-    compensate_rotation: bool = True
-    max_linear_speed: float = 3.0
-    max_angular_speed: float = 6.0
+    # no defaults here: the one source of every default is DEFAULTS (FingerFlowParams.default())
+    flow: FlowParams
+    hull: HullParams
+    object_radius: float
+    object_extent: str
+    object_half_length: float
+    desired_rotation: FloatArray
+    stiffness: FloatArray
+    object_symmetry: str
+    finger_gain: FloatArray
+    hand_cage: FloatArray
+    power_grasp: FloatArray
+    compensate_rotation: bool
+    max_linear_speed: float
+    max_angular_speed: float
 
     def __post_init__(self) -> None:
         """Every check of a field, whichever way the parameters are built (a file,
@@ -147,11 +149,11 @@ class FingerFlowParams:
             attractor_height=float(attractor[2]),
             sigma1=f.number("sigma1", minimum=0.0, exclusive=True),
             gamma0=f.number("gamma0", minimum=0.0),
-            eta_form=f.text("eta_form", ETA_FORMS, "renormalised"),
-            s1_continuity=f.text("s1_continuity", S1_CONTINUITY, "blend"),
-            s1_blend=f.number("s1_blend", 1.0, minimum=0.0),
-            barrier=f.number("barrier", 0.001, minimum=0.0),
-            inside=f.text("inside", INSIDE_LAWS, "stop"),
+            eta_form=f.text("eta_form", ETA_FORMS),
+            s1_continuity=f.text("s1_continuity", S1_CONTINUITY),
+            s1_blend=f.number("s1_blend", minimum=0.0),
+            barrier=f.number("barrier", minimum=0.0),
+            inside=f.text("inside", INSIDE_LAWS),
         )
         rot = Fields(f.raw("desired_rotation"), "desired_rotation")
         axis = rot.vector("axis", 3)

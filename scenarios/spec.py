@@ -31,13 +31,12 @@ from pathlib import Path
 from typing import Any
 
 from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams, SequenceParams
-from fingerflow.controllers.params import HERE as CONTROLLERS_DIR
 from fingerflow.robots.scene import Bottle
 from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec, load_spec
 from fingerflow.scenarios.task import TASKS, task_for
 from fingerflow.scenarios.tracker import TrackerParams
 
-from fingerflow._yaml import ConfigError, Fields, deep_merge, load_mapping
+from fingerflow._yaml import ConfigError, Fields, load_mapping
 from fingerflow.cage import cylinder_half_length
 from fingerflow.params import FingerFlowParams
 
@@ -214,7 +213,7 @@ def _controller(c: Fields, robot: RobotSpec, bottle: Bottle) -> ControllerSpec:
     (over the robot's own file, itself over the paper's values; ``r_o`` is the object's radius
     and ``L`` its axis' half-length as a capsule, Assumption 1: the tracker knows the object,
     unless the file says otherwise)."""
-    ik = IKParams.from_dict(deep_merge(load_mapping(CONTROLLERS_DIR / "ik.yaml"), _mapping(c, "ik")), "controller.ik")
+    ik = IKParams.from_dict(_mapping(c, "ik"), "controller.ik")  # over controllers/ik.yaml
     given = _mapping(c, "finger_flow")
     radius = given.get("object_radius", bottle.radius)
     half_length = cylinder_half_length(bottle.height, radius) if isinstance(radius, (int, float)) else 0.0

@@ -29,7 +29,7 @@ def test_the_rules_gain_passes_where_table_d9s_does_not(neodavid_ff: FingerFlow)
     starts = closing_starts(neodavid_ff, 16, SEED)
     chosen = closing_check(FingerFlow(replace(neodavid_ff.params, finger_gain=CHOSEN)), starts, SEED)
     assert chosen.passed, chosen
-    paper = FingerFlow(replace(neodavid_ff.params, finger_gain=FingerFlowParams().finger_gain))
+    paper = FingerFlow(replace(neodavid_ff.params, finger_gain=FingerFlowParams.default().finger_gain))
     report = closing_check(paper, starts, SEED)
     assert report.finger_gain == (80.0, 1.0, 260.0)
     assert not report.passed and report.entered > 0, report

@@ -149,7 +149,7 @@ def test_a_parameter_file_overrides_the_papers_defaults(tmp_path: Path) -> None:
 
 
 def test_flow_parameters_built_in_code_are_validated_too() -> None:
-    from fingerflow import FlowParams
+    from dataclasses import replace
 
     for kwargs, message in (
         ({"a1": 2.0, "a3": 3.0}, "gain: need a1 >= a3 > 0"),
@@ -159,7 +159,7 @@ def test_flow_parameters_built_in_code_are_validated_too() -> None:
         ({"s1_continuity": "spline"}, "s1_continuity: must be one of"),
     ):
         with pytest.raises(ValueError, match=message):
-            FlowParams(**kwargs)
+            replace(FingerFlowParams.default().flow, **kwargs)
 
 
 @pytest.mark.parametrize(
