@@ -50,9 +50,12 @@ from enum import IntEnum
 import numpy as np
 
 from fingerflow._checks import FloatArray
+from fingerflow.cone import cone_direction
 from fingerflow.hull import HandHull, MeridianPoints, rows_of
-from fingerflow.profile import Feature, Nearest, Profile, cone_direction, virtual_ellipse_normal
+from fingerflow.nearest import Nearest
+from fingerflow.profile import Feature, Profile
 from fingerflow.transition import ETA_FORMS, transition
+from fingerflow.virtual_ellipse import virtual_ellipse_normal
 
 S1_CONTINUITY = ("blend", "virtual_ellipse")
 INSIDE_LAWS = ("stop", "slide")

@@ -16,19 +16,11 @@ from typing import TypeVar
 import numpy as np
 
 from fingerflow._checks import FloatArray, as_array
+from fingerflow.alpha_slope import alpha_slope
 from fingerflow.hull_params import HullParams
-from fingerflow.profile import (
-    Feature,
-    Nearest,
-    Profile,
-    alpha_slope,
-    build_profile,
-    inflation_factor,
-    interpolate,
-    interpolate_slope,
-    knot_joints,
-    nearest,
-)
+from fingerflow.interpolation import interpolate, interpolate_slope
+from fingerflow.nearest import Nearest, nearest
+from fingerflow.profile import Feature, Profile, build_profile, inflation_factor, knot_joints
 
 _T = TypeVar("_T")
 
@@ -118,7 +110,7 @@ class HandHull:
         ``∇Γ = ∂Γ/∂ρ ê_ρ + (1/ρ) ∂Γ/∂α ê_α + ∂Γ/∂x3 ê_3``; the profile changes with ``α``
         (Eq. (A.8)-(A.9)), so a point that moves in ``α`` sees the hull's slope in ``α``. The
         ``α``-derivative is that of the nearest primitive's ``Γ_i`` at fixed ``(ρ, x3)``
-        (:func:`fingerflow.profile.alpha_slope`; the interpolation is C¹ in ``α``).
+        (:func:`fingerflow.alpha_slope.alpha_slope`; the interpolation is C¹ in ``α``).
         """
         azimuthal = np.zeros_like(mer.rho)
         rows = np.flatnonzero(near.feature > Feature.JOINT_0)

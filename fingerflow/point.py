@@ -15,7 +15,8 @@ from collections.abc import Sequence
 
 from fingerflow.flow import FlowParams, Region
 from fingerflow.hull_params import HullParams
-from fingerflow.profile import _OVERLAP, inflation_factor
+from fingerflow.nearest import OVERLAP
+from fingerflow.profile import inflation_factor
 
 TWO_PI = 2.0 * math.pi
 Profile = tuple[float, ...]
@@ -51,7 +52,7 @@ class PointHull:
         self._h = params.palm_height
 
     def _interval(self, alpha: float) -> tuple[int, int, float, float]:
-        """``(k, k + 1 mod K, t, α_{k+1} - α_k)``, as :func:`fingerflow.profile._interval`."""
+        """``(k, k + 1 mod K, t, α_{k+1} - α_k)``, as :func:`fingerflow.interpolation.interval`."""
         ext = self._ext
         a = alpha % TWO_PI
         if a < ext[0]:
@@ -96,12 +97,12 @@ class PointHull:
 
     def nearest(self, prof: Profile, zx: float, zy: float) -> tuple[Primitive, Primitive]:
         """The nearest primitive and the runner-up, each ``(Γ, n_x, n_y, |∇Γ|, feature)``, as
-        :func:`fingerflow.profile.nearest`."""
+        :func:`fingerflow.nearest.nearest`."""
         w = self.w
         inv_w2 = 1.0 / (w * w)
         d = self._h - zy
         side = 1.0 if d >= 0.0 else -1.0
-        palm = d * d * inv_w2 if zx <= self._r * (1.0 + _OVERLAP) else math.inf
+        palm = d * d * inv_w2 if zx <= self._r * (1.0 + OVERLAP) else math.inf
         best: Primitive = (palm, 0.0, -side, 2.0 * abs(d) * inv_w2, 0)
         second: Primitive = (math.inf, 0.0, -1.0, 0.0, -1)
 
@@ -123,7 +124,7 @@ class PointHull:
                 offer((g, rx / r, ry / r, 2.0 * r * inv_w2, 2 * j + 1) if r > 0.0 else (g, 0.0, -1.0, 0.0, 2 * j + 1))
             t = (rx * lx + ry * ly) / prof[12 + j]
             d = rx * ly - ry * lx
-            if -_OVERLAP <= t <= 1.0 + _OVERLAP:
+            if -OVERLAP <= t <= 1.0 + OVERLAP:
                 g = d * d * inv_w2
                 if g < second[0]:
                     side = 1.0 if d >= 0.0 else -1.0
@@ -132,7 +133,7 @@ class PointHull:
         tip_a = prof[17]
         rx, ry = zx - prof[15], zy - prof[16]
         s = rx * lx + ry * ly
-        if s >= -_OVERLAP * tip_a:
+        if s >= -OVERLAP * tip_a:
             h = rx * ly - ry * lx
             inv_a2 = 1.0 / (tip_a * tip_a)
             g = s * s * inv_a2 + h * h * inv_w2
@@ -144,7 +145,7 @@ class PointHull:
         return best, second
 
     def cone(self, prof: Profile, z_star: float) -> tuple[float, float]:
-        """``d_1``, as :func:`fingerflow.profile.cone_direction`."""
+        """``d_1``, as :func:`fingerflow.cone.cone_direction`."""
         w = self.w
         beta = math.pi
         for j in range(3):
@@ -173,7 +174,7 @@ class PointHull:
         return math.sin(beta), math.cos(beta)
 
     def alpha_slope(self, alpha: float, prof: Profile, zx: float, zy: float, feature: int) -> float:
-        """As :func:`fingerflow.profile.alpha_slope` (``prof`` posed at ``alpha``)."""
+        """As :func:`fingerflow.alpha_slope.alpha_slope` (``prof`` posed at ``alpha``)."""
         k, n, t, span = self._interval(alpha)
         rate = 6.0 * t * (1.0 - t) / span
         qk, qn, lk, ln = self._q[k], self._q[n], self._l[k], self._l[n]
@@ -210,7 +211,7 @@ class PointHull:
     def virtual_normal(
         self, prof: Profile, zx: float, zy: float, z_star: float, d1x: float, d1y: float, a1: float, a3: float
     ) -> tuple[float, float, bool]:
-        """As :func:`fingerflow.profile.virtual_ellipse_normal`."""
+        """As :func:`fingerflow.virtual_ellipse.virtual_ellipse_normal`."""
         w = self.w
         lx, ly, tx, ty, a = prof[10], prof[11], prof[15], prof[16], prof[17]
 

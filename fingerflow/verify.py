@@ -15,11 +15,11 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from fingerflow._checks import FloatArray
+from fingerflow.cone import cone_direction
 from fingerflow.controller import FingerFlow
 from fingerflow.extent import axis_offsets, extent_flow_batch
 from fingerflow.flow import semi_tangent_flow
 from fingerflow.hull import HandHull
-from fingerflow.profile import cone_direction
 
 PENETRATION_MARGIN = 1e-3
 

@@ -51,7 +51,7 @@ def boundary_points(hull: HandHull, count: int, rng: np.random.Generator) -> np.
 
 def primitive_gamma(profile: Profile, zx: np.ndarray, zy: np.ndarray, feature: np.ndarray) -> np.ndarray:
     """``Γ_i(z)`` of one given primitive per row (Eq. (B.15)), its validity window ignored:
-    the oracle for the finite differences that check :func:`fingerflow.profile.alpha_slope`."""
+    the oracle for the finite differences that check :func:`fingerflow.alpha_slope.alpha_slope`."""
     inv_w2 = 1.0 / (profile.half_width * profile.half_width)
     d = profile.palm_height - zy
     result = d * d * inv_w2

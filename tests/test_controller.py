@@ -117,7 +117,7 @@ def test_no_nan_or_unbounded_output_over_random_inputs(ff: FingerFlow, rng: np.r
     pts[kind == 3] = rng.uniform(-0.12, 0.12, ((kind == 3).sum(), 3))  # in and around the hull
     pts[kind == 4] = np.round(pts[kind == 4], 2)  # lattice points: exact joints, knots, zeros
     # on s_1: z* + s d1 on random planes
-    from fingerflow.profile import cone_direction
+    from fingerflow.cone import cone_direction
 
     sel = kind == 5
     q = cage + 0.5 * rng.random(20) * (power - cage)

@@ -17,7 +17,7 @@ def test_flow_is_tangent_on_the_boundary(ff: FingerFlow, rng: np.random.Generato
     """|n·f| ≤ 1e-9 |f| on the boundary, except within 0.1 mm of the tangent point p_t, where
     with a_1 > a_3 tangency and continuity across s_1 cannot both hold (β = d_s/(d_s + d_h)
     meets 0/0 there, and the residue grows as the inverse square of the distance to p_t)."""
-    from fingerflow.profile import tangent_point
+    from fingerflow.cone import tangent_point
 
     checked = {Region.PALMAR: 0, Region.DORSAL: 0}
     for q in _configs(ff, rng):
@@ -159,7 +159,9 @@ def _paper_tip(ff: FingerFlow, a3: float) -> FingerFlow:
 def test_virtual_ellipse_is_the_fingertip_when_a1_equals_a3(ff: FingerFlow, rng: np.random.Generator) -> None:
     """App. B.3 case (I): with a_1 = a_3 the virtual ellipse through a point of the fingertip's
     region R_t on the boundary is the fingertip itself."""
-    from fingerflow.profile import Feature, cone_direction, virtual_ellipse_normal
+    from fingerflow.cone import cone_direction
+    from fingerflow.profile import Feature
+    from fingerflow.virtual_ellipse import virtual_ellipse_normal
 
     hull = ff.hull(ff.params.hand_cage)
     pts = boundary_points(hull, 4000, rng)

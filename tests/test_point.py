@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from fingerflow import FingerFlow
+from fingerflow.cone import cone_direction
 from fingerflow.flow import semi_tangent_flow
 from fingerflow.point import PointHull, point_flow
-from fingerflow.profile import cone_direction
 from fingerflow.verify import sample_configurations
 from tests.geometry import boundary_points
 

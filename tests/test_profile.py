@@ -3,7 +3,10 @@ from __future__ import annotations
 import numpy as np
 
 from fingerflow import FingerFlow
-from fingerflow.profile import build_profile, cone_direction, interpolate, knot_joints, nearest
+from fingerflow.cone import cone_direction
+from fingerflow.interpolation import interpolate
+from fingerflow.nearest import nearest
+from fingerflow.profile import build_profile, knot_joints
 
 
 def test_interpolation_hits_the_knot_values_exactly(ff: FingerFlow, rng: np.random.Generator) -> None:
@@ -105,7 +108,7 @@ def test_s1_touches_the_hull_and_leaves_the_cone_free(ff: FingerFlow, rng: np.ra
 
 
 def test_tangent_point_is_on_the_boundary_and_on_s1(ff: FingerFlow, rng: np.random.Generator) -> None:
-    from fingerflow.profile import tangent_point
+    from fingerflow.cone import tangent_point
 
     hull = ff.hull(ff.params.hand_cage + 0.4 * rng.random(20) * (ff.params.power_grasp - ff.params.hand_cage))
     z_star = ff.params.flow.attractor_height
@@ -123,7 +126,8 @@ def test_tangent_point_is_on_the_boundary_and_on_s1(ff: FingerFlow, rng: np.rand
 
 
 def test_alpha_slope_matches_finite_differences(ff: FingerFlow, rng: np.random.Generator) -> None:
-    from fingerflow.profile import alpha_slope, interpolate_slope
+    from fingerflow.alpha_slope import alpha_slope
+    from fingerflow.interpolation import interpolate_slope
     from tests.geometry import primitive_gamma
 
     q = ff.params.hand_cage + 0.5 * rng.random(20) * (ff.params.power_grasp - ff.params.hand_cage)
