@@ -17,7 +17,7 @@ from pathlib import Path
 
 import example_robot_data
 import numpy as np
-from fingerflow.robots.neodavid.build import rpy_of
+from fingerflow.robots.urdf import rpy_of
 
 BASE_HEIGHT = 0.80  # the arm stands on a 0.8 m pedestal [m]
 CAMERA = (0.0, 0.35, 1.60)  # camera on a mast, left of the arm [m]

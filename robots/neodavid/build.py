@@ -11,12 +11,10 @@ phalanges of radius ``finger_radius``), a disc-shaped palm and a box torso.
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
+from fingerflow.robots.urdf import Shape, UrdfWriter, cylinder_inertia, rot_axis, rot_z, rpy_of
 
 from fingerflow._yaml import Fields, load_mapping
 
@@ -28,129 +26,7 @@ FLEXION = ("mcp", "pip", "dip")
 COLOURS = {"body": "0.75 0.75 0.78 1", "hand": "0.25 0.25 0.28 1", "camera": "0.1 0.1 0.1 1"}
 
 
-def _num(value: float) -> str:
-    text = f"{value:.9g}"
-    return "0" if text == "-0" else text
-
-
-def _vec(values: Any) -> str:
-    return " ".join(_num(float(v)) for v in values)
-
-
-def rpy_of(rotation: np.ndarray) -> tuple[float, float, float]:
-    """URDF roll-pitch-yaw of a rotation matrix, ``R = R_z(yaw) R_y(pitch) R_x(roll)``."""
-    pitch = math.asin(-max(-1.0, min(1.0, float(rotation[2, 0]))))
-    if abs(math.cos(pitch)) > 1e-9:
-        roll = math.atan2(float(rotation[2, 1]), float(rotation[2, 2]))
-        yaw = math.atan2(float(rotation[1, 0]), float(rotation[0, 0]))
-    else:  # gimbal lock: put everything in yaw
-        roll, yaw = 0.0, math.atan2(-float(rotation[0, 1]), float(rotation[1, 1]))
-    return roll, pitch, yaw
-
-
-@dataclass(frozen=True)
-class Shape:
-    """A primitive in a link frame: ``kind`` sphere (radius), cylinder (radius, length along
-    its axis) or box (three sizes); the cylinder's axis is the frame's z turned by ``rpy``."""
-
-    kind: str
-    size: tuple[float, ...]
-    xyz: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
-
-
 ALONG_X = (0.0, math.pi / 2, 0.0)  # turns a cylinder's z axis onto the link's x axis
-
-
-def _rot_z(angle: float) -> np.ndarray:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _rot_axis(axis: np.ndarray, angle: float) -> np.ndarray:
-    """Rodrigues: rotation by ``angle`` about the unit ``axis``."""
-    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
-    out: np.ndarray = np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * (k @ k)
-    return out
-
-
-def _cylinder_inertia(mass: float, radius: float, length: float) -> tuple[float, float, float]:
-    """Solid cylinder about its centre, axis z: ``(I_xx, I_yy, I_zz)`` [kg m^2]."""
-    side = mass * (3 * radius**2 + length**2) / 12
-    return side, side, mass * radius**2 / 2
-
-
-class UrdfWriter:
-    def __init__(self, name: str) -> None:
-        self.root = ET.Element("robot", name=name)
-        for colour, rgba in COLOURS.items():
-            ET.SubElement(ET.SubElement(self.root, "material", name=colour), "color", rgba=rgba)
-
-    def link(
-        self,
-        name: str,
-        mass: float,
-        com: Any = (0.0, 0.0, 0.0),
-        inertia: Any = (1e-6, 1e-6, 1e-6),
-        inertia_rpy: Any = (0.0, 0.0, 0.0),
-        shapes: tuple[Shape, ...] = (),
-        colour: str = "body",
-    ) -> None:
-        link = ET.SubElement(self.root, "link", name=name)
-        inertial = ET.SubElement(link, "inertial")
-        ET.SubElement(inertial, "origin", xyz=_vec(com), rpy=_vec(inertia_rpy))
-        ET.SubElement(inertial, "mass", value=_num(mass))
-        ixx, iyy, izz = inertia
-        ET.SubElement(inertial, "inertia", ixx=_num(ixx), ixy="0", ixz="0", iyy=_num(iyy), iyz="0", izz=_num(izz))
-        for tag in ("visual", "collision"):
-            for i, shape in enumerate(shapes):
-                element = ET.SubElement(link, tag, name=f"{name}_{i}")
-                ET.SubElement(element, "origin", xyz=_vec(shape.xyz), rpy=_vec(shape.rpy))
-                geometry = ET.SubElement(element, "geometry")
-                if shape.kind == "sphere":
-                    ET.SubElement(geometry, "sphere", radius=_num(shape.size[0]))
-                elif shape.kind == "cylinder":
-                    ET.SubElement(geometry, "cylinder", radius=_num(shape.size[0]), length=_num(shape.size[1]))
-                else:
-                    ET.SubElement(geometry, "box", size=_vec(shape.size))
-                if tag == "visual":
-                    ET.SubElement(element, "material", name=colour)
-
-    def joint(
-        self,
-        name: str,
-        kind: str,
-        parent: str,
-        child: str,
-        xyz: Any = (0.0, 0.0, 0.0),
-        rpy: Any = (0.0, 0.0, 0.0),
-        axis: Any = None,
-        limits: tuple[float, float, float, float] | None = None,
-        damping: float | None = None,
-    ) -> None:
-        joint = ET.SubElement(self.root, "joint", name=name, type=kind)
-        ET.SubElement(joint, "parent", link=parent)
-        ET.SubElement(joint, "child", link=child)
-        ET.SubElement(joint, "origin", xyz=_vec(xyz), rpy=_vec(rpy))
-        if axis is not None:
-            ET.SubElement(joint, "axis", xyz=_vec(axis))
-        if limits is not None:
-            lower, upper, velocity, effort = limits
-            ET.SubElement(
-                joint, "limit", lower=_num(lower), upper=_num(upper), velocity=_num(velocity), effort=_num(effort)
-            )
-        if damping is not None:
-            ET.SubElement(joint, "dynamics", damping=_num(damping), friction="0")
-
-    def text(self) -> str:
-        ET.indent(self.root, space="  ")
-        body = ET.tostring(self.root, encoding="unicode")
-        header = (
-            '<?xml version="1.0"?>\n'
-            "<!-- Generated by build.py from design.yaml: edit those, then run\n"
-            "     `python -m fingerflow.robots.neodavid.build`. -->\n"
-        )
-        return header + body + "\n"
 
 
 def _arm(w: UrdfWriter, d: Fields) -> None:
@@ -203,7 +79,7 @@ def _arm(w: UrdfWriter, d: Fields) -> None:
             (0, 0, 0),
             m_u,
             (0, 0, -l_u / 2),
-            _cylinder_inertia(m_u, r_u, l_u),
+            cylinder_inertia(m_u, r_u, l_u),
             (Shape("sphere", (r_u * 1.1,)), Shape("cylinder", (r_u, l_u), (0, 0, -l_u / 2))),
         ),
         ("elbow", "upper_arm", "elbow_link", (0, 0, -l_u), 0.2, (0, 0, 0), (1e-4,) * 3, (Shape("sphere", (r_u,)),)),
@@ -214,7 +90,7 @@ def _arm(w: UrdfWriter, d: Fields) -> None:
             (0, 0, 0),
             m_f,
             (0, 0, -l_f / 2),
-            _cylinder_inertia(m_f, r_f, l_f),
+            cylinder_inertia(m_f, r_f, l_f),
             (Shape("cylinder", (r_f, l_f - r_w), (0, 0, -(l_f - r_w) / 2)),),
         ),
         (
@@ -251,7 +127,7 @@ def _hand(w: UrdfWriter, d: Fields) -> None:
         "hand",
         p_mass,
         (0, 0, p_height),
-        _cylinder_inertia(p_mass, p_radius, p_thick),
+        cylinder_inertia(p_mass, p_radius, p_thick),
         shapes=(Shape("cylinder", (p_radius, p_thick), (0, 0, p_height)),),
         colour="hand",
     )
@@ -279,7 +155,7 @@ def _hand(w: UrdfWriter, d: Fields) -> None:
         base = (p_radius * math.cos(alpha), p_radius * math.sin(alpha), p_height)
         # Joint frame at zero abduction: the frame on the knot turned by -on_knot about the
         # axis, so that the joint at `on_knot` puts the finger back on its knot.
-        on_frame = _rot_z(alpha) @ _rot_axis(axis, -on_knot)
+        on_frame = rot_z(alpha) @ rot_axis(axis, -on_knot)
         w.link(f"{finger}_metacarpal", 0.005, colour="hand")
         w.joint(
             f"{finger}_abduction",
@@ -307,7 +183,7 @@ def _hand(w: UrdfWriter, d: Fields) -> None:
                 child,
                 mass,
                 (length / 2, 0, 0),
-                _cylinder_inertia(mass, radius, length),
+                cylinder_inertia(mass, radius, length),
                 ALONG_X,
                 shapes=tuple(shapes),
                 colour="hand",
@@ -333,7 +209,7 @@ def _hand(w: UrdfWriter, d: Fields) -> None:
 def build_urdf(design: Path = DESIGN) -> str:
     """The URDF text for ``design.yaml`` (deterministic, so the committed file can be checked)."""
     d = Fields(load_mapping(design), "design")
-    w = UrdfWriter("neodavid")
+    w = UrdfWriter("neodavid", COLOURS)
     _arm(w, d)
     _hand(w, d)
     d.done()

@@ -1,7 +1,8 @@
 from __future__ import annotations
 
 import numpy as np
-from fingerflow.robots.neodavid.build import URDF, build_urdf, rpy_of
+from fingerflow.robots.neodavid.build import URDF, build_urdf
+from fingerflow.robots.urdf import rpy_of
 
 
 def test_the_committed_urdf_is_what_the_builder_makes() -> None:
