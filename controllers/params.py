@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow._yaml import ConfigError, Fields, deep_merge, load_mapping
+from fingerflow._yaml import ConfigError, Fields, check_number, deep_merge, load_mapping
 
 if TYPE_CHECKING:
     from fingerflow.robots.spec import RobotSpec
@@ -58,22 +58,33 @@ class IKParams:
         if not isinstance(data, dict):
             raise ConfigError(f"{where}: must be a mapping, got {data!r}")
         f = Fields(deep_merge(load_mapping(HERE / "ik.yaml"), data), where)
-        solver = f.raw("solver")
-        if not isinstance(solver, str) or not solver:
-            raise ConfigError(f"{f.where('solver')}: must be a solver name, got {solver!r}")
-        params = IKParams(
-            solver=solver,
-            orientation_weight=f.number("orientation_weight", minimum=0.0),
-            posture_weight=f.number("posture_weight", minimum=0.0),
-            posture_gain=f.number("posture_gain", minimum=0.0),
-            damping=f.number("damping", minimum=0.0, exclusive=True),
-            limit_margin=f.number("limit_margin", minimum=0.0),
-            velocity_scale=f.number("velocity_scale", minimum=0.0, exclusive=True, maximum=1.0),
-            singular_value_min=f.number("singular_value_min", minimum=0.0, exclusive=True),
-            scale_min=f.number("scale_min", minimum=0.0, maximum=1.0),
-        )
+        try:  # the checks are the type's (__post_init__), named here under ``where``
+            params = IKParams(**{name: f.raw(name) for name in _IK_BOUNDS} | {"solver": f.raw("solver")})
+        except ConfigError as error:
+            raise ConfigError(f"{where}.{error}") from error
         f.done()
         return params
+
+    def __post_init__(self) -> None:
+        """Every field's check, however the parameters are built (a file, the constructor,
+        ``dataclasses.replace``): the same message for the same bad value."""
+        if not isinstance(self.solver, str) or not self.solver:
+            raise ConfigError(f"solver: must be a solver name, got {self.solver!r}")
+        for name, (minimum, exclusive, maximum) in _IK_BOUNDS.items():
+            object.__setattr__(self, name, check_number(name, getattr(self, name), minimum, exclusive, maximum))
+
+
+# (minimum, exclusive, maximum) of each number of IKParams
+_IK_BOUNDS: dict[str, tuple[float, bool, float | None]] = {
+    "orientation_weight": (0.0, False, None),
+    "posture_weight": (0.0, False, None),
+    "posture_gain": (0.0, False, None),
+    "damping": (0.0, True, None),
+    "limit_margin": (0.0, False, None),
+    "velocity_scale": (0.0, True, 1.0),
+    "singular_value_min": (0.0, True, None),
+    "scale_min": (0.0, False, 1.0),
+}
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow._yaml import Fields
+from fingerflow._yaml import ConfigError, Fields, check_number
 
 
 @dataclass(frozen=True)
@@ -44,21 +44,37 @@ class TrackerParams:
     occlusion: bool = True
     perfect: bool = False
 
+    def __post_init__(self) -> None:
+        """Every field's check, however the parameters are built: the same message for the
+        same bad value. The defaults above are the one source (the loader leaves a field out
+        to take its default)."""
+        for name, (minimum, exclusive, maximum) in _BOUNDS.items():
+            object.__setattr__(self, name, check_number(name, getattr(self, name), minimum, exclusive, maximum))
+        for name in ("occlusion", "perfect"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(f"{name}: must be true or false, got {getattr(self, name)!r}")
+
     @staticmethod
     def from_dict(data: Any, where: str = "tracker") -> TrackerParams:
+        """The fields a mapping gives, over the defaults; errors are named under ``where``."""
         f = Fields(data, where)
-        params = TrackerParams(
-            rate_hz=f.number("rate_hz", 30.0, minimum=0.0, exclusive=True, maximum=10000.0),
-            latency=f.number("latency", 0.033, minimum=0.0, maximum=10.0),
-            position_noise=f.number("position_noise", 0.002, minimum=0.0),
-            orientation_noise_deg=f.number("orientation_noise_deg", 1.0, minimum=0.0),
-            dropout=f.number("dropout", 0.0, minimum=0.0, maximum=1.0),
-            hold_time=f.number("hold_time", 0.3, minimum=0.0, maximum=3600.0),
-            occlusion=f.flag("occlusion", True),
-            perfect=f.flag("perfect", False),
-        )
+        given = {name: f.raw(name) for name in (*_BOUNDS, "occlusion", "perfect") if f.has(name)}
         f.done()
-        return params
+        try:
+            return TrackerParams(**given)
+        except ConfigError as error:
+            raise ConfigError(f"{where}.{error}") from error
+
+
+# (minimum, exclusive, maximum) of each number of TrackerParams
+_BOUNDS: dict[str, tuple[float, bool, float | None]] = {
+    "rate_hz": (0.0, True, 10000.0),
+    "latency": (0.0, False, 10.0),
+    "position_noise": (0.0, False, None),
+    "orientation_noise_deg": (0.0, False, None),
+    "dropout": (0.0, False, 1.0),
+    "hold_time": (0.0, False, 3600.0),
+}
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,7 @@
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 from fingerflow.controllers.params import IKParams, SequenceParams
@@ -35,3 +37,24 @@ def test_bad_fields_are_named() -> None:
         SequenceParams.from_dict(data, 5)
     with pytest.raises(ConfigError, match=r"sequence.pour_posture_deg: must have 7 entries"):
         SequenceParams.from_dict(dict(data, joints_min=6), 7)
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "message"),
+    [
+        ("damping", -1.0, r"damping: must be > 0.0, got -1.0$"),
+        ("velocity_scale", 2.0, r"velocity_scale: must be <= 1.0, got 2.0$"),
+        ("orientation_weight", "heavy", r"orientation_weight: must be a number, got 'heavy'$"),
+        ("solver", "", r"solver: must be a solver name, got ''$"),
+    ],
+)
+def test_the_ik_parameters_check_themselves(field: str, value: object, message: str) -> None:
+    """Issue 17: validation in the types: ``dataclasses.replace`` and the loader refuse the
+    same values with the same message (the loader names the file's section)."""
+    import dataclasses
+
+    changes: dict[str, Any] = {field: value}
+    with pytest.raises(ConfigError, match=rf"^{message}"):
+        dataclasses.replace(IKParams.default(), **changes)
+    with pytest.raises(ConfigError, match=rf"^controller.ik.{message}"):
+        IKParams.from_dict({field: value}, "controller.ik")

@@ -115,3 +115,21 @@ def test_the_velocity_is_the_difference_of_the_last_two_measurements(perfect: bo
     fresh = Tracker(params, np.random.default_rng(0))
     fresh.observe(0.0, _pose(0.0))
     assert fresh.estimate(0.06).velocity is None  # one measurement: no velocity yet
+
+
+def test_the_tracker_parameters_check_themselves() -> None:
+    """Issue 17: the same bad value gets the same message from the constructor and a file."""
+    import dataclasses
+
+    import pytest
+    from fingerflow.scenarios.tracker import TrackerParams
+
+    from fingerflow._yaml import ConfigError
+
+    with pytest.raises(ConfigError, match=r"^dropout: must be <= 1.0, got 1.5$"):
+        dataclasses.replace(TrackerParams(), dropout=1.5)
+    with pytest.raises(ConfigError, match=r"^tracker.dropout: must be <= 1.0, got 1.5$"):
+        TrackerParams.from_dict({"dropout": 1.5})
+    with pytest.raises(ConfigError, match=r"^tracker.perfect: must be true or false, got 'yes'$"):
+        TrackerParams.from_dict({"perfect": "yes"})
+    assert TrackerParams.from_dict({}) == TrackerParams()
