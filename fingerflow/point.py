@@ -19,7 +19,7 @@ from fingerflow.nearest import OVERLAP
 from fingerflow.profile import inflation_factor
 
 TWO_PI = 2.0 * math.pi
-Profile = tuple[float, ...]
+PackedProfile = tuple[float, ...]  # a posed profile packed in floats (see PointHull.profile)
 Primitive = tuple[float, float, float, float, int]
 
 
@@ -61,7 +61,7 @@ class PointHull:
         span = ext[k + 1] - ext[k]
         return k, (k + 1) % len(self._q), (a - ext[k]) / span, span
 
-    def profile(self, alpha: float) -> Profile:
+    def profile(self, alpha: float) -> PackedProfile:
         """Joints ``p_0..p_2``, link directions, slab lengths and the tip ellipse at ``alpha``."""
         k, n, t, _ = self._interval(alpha)
         h = t * t * (3.0 - 2.0 * t)
@@ -95,7 +95,7 @@ class PointHull:
             p2x + s3 * u3x, p2y + s3 * u3y, 0.5 * self._m * l3,
         )  # fmt: skip
 
-    def nearest(self, prof: Profile, zx: float, zy: float) -> tuple[Primitive, Primitive]:
+    def nearest(self, prof: PackedProfile, zx: float, zy: float) -> tuple[Primitive, Primitive]:
         """The nearest primitive and the runner-up, each ``(Γ, n_x, n_y, |∇Γ|, feature)``, as
         :func:`fingerflow.nearest.nearest`."""
         w = self.w
@@ -144,7 +144,7 @@ class PointHull:
                 offer((g, gx / norm, gy / norm, 2.0 * norm, 7) if norm > 0.0 else (g, lx, ly, 0.0, 7))
         return best, second
 
-    def cone(self, prof: Profile, z_star: float) -> tuple[float, float]:
+    def cone(self, prof: PackedProfile, z_star: float) -> tuple[float, float]:
         """``d_1``, as :func:`fingerflow.cone.cone_direction`."""
         w = self.w
         beta = math.pi
@@ -173,7 +173,7 @@ class PointHull:
         beta = min(max(beta, 0.0), 0.5 * math.pi)
         return math.sin(beta), math.cos(beta)
 
-    def alpha_slope(self, alpha: float, prof: Profile, zx: float, zy: float, feature: int) -> float:
+    def alpha_slope(self, alpha: float, prof: PackedProfile, zx: float, zy: float, feature: int) -> float:
         """As :func:`fingerflow.alpha_slope.alpha_slope` (``prof`` posed at ``alpha``)."""
         k, n, t, span = self._interval(alpha)
         rate = 6.0 * t * (1.0 - t) / span
@@ -209,7 +209,7 @@ class PointHull:
         return 2.0 * d * dd * inv_w2
 
     def virtual_normal(
-        self, prof: Profile, zx: float, zy: float, z_star: float, d1x: float, d1y: float, a1: float, a3: float
+        self, prof: PackedProfile, zx: float, zy: float, z_star: float, d1x: float, d1y: float, a1: float, a3: float
     ) -> tuple[float, float, bool]:
         """As :func:`fingerflow.virtual_ellipse.virtual_ellipse_normal`."""
         w = self.w
@@ -255,7 +255,7 @@ class PointHull:
         return gx / norm, gy / norm, touches and ok and clockwise_p <= clockwise_t
 
     def surface_normal(
-        self, alpha: float, prof: Profile, rho: float, x3: float, nx: float, ny: float, slope: float, feature: int
+        self, alpha: float, prof: PackedProfile, rho: float, x3: float, nx: float, ny: float, slope: float, feature: int
     ) -> tuple[float, float, float]:
         """``∇Γ/|∇Γ|`` in 3-D, as :meth:`fingerflow.hull.HandHull.surface_normal`."""
         azimuthal = 0.0

@@ -18,14 +18,14 @@ import numpy as np
 from fingerflow.robots.check import random_configurations
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.plant import Plant
-from fingerflow.robots.scene import Bottle, Scene, Table
+from fingerflow.robots.scene import GraspObject, Scene, Table
 from fingerflow.robots.spec import RobotSpec
 
 
 def bench_robot(spec: RobotSpec, steps: int = 2000, calls: int = 2000, repeats: int = 5) -> dict[str, Any]:
     hand = PinocchioRobot(spec).frame_pose(spec.home(), "hand")
     table = Table(position=(float(hand[0, 3]) + 0.35, float(hand[1, 3])), height=float(hand[2, 3]) - 0.2)
-    bottle = Bottle(position=(table.position[0], table.position[1], table.height + 0.15 + 1e-4))
+    bottle = GraspObject(position=(table.position[0], table.position[1], table.height + 0.15 + 1e-4))
     plant = Plant(spec, Scene(table=table, bottle=bottle))
     zero = np.zeros(len(spec.arm_active))
     cage = spec.finger_configuration("hand_cage")

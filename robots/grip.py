@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 import mujoco
 import numpy as np
 from fingerflow.robots.plant import Plant
-from fingerflow.robots.scene import Bottle, Scene
+from fingerflow.robots.scene import GraspObject, Scene
 from fingerflow.robots.spec import RobotSpec
 
 from fingerflow._checks import FloatArray
@@ -81,7 +81,7 @@ def object_rotation(params: FingerFlowParams, gravity: str) -> FloatArray:
 
 def grip_check(
     spec: RobotSpec,
-    bottle: Bottle,
+    bottle: GraspObject,
     params: FingerFlowParams,
     gravity: str,
     power_grasp: FloatArray | None = None,

@@ -35,8 +35,9 @@ class Table:
 
 
 @dataclass(frozen=True)
-class Bottle:
-    """A cylindrical bottle (the object of the paper).
+class GraspObject:
+    """The object to grasp: a cylinder (the paper's ketchup bottle), or, with ``round_base``,
+    the simulation study's roly-poly (a scene's ``bottle``, the plant's body ``bottle``).
 
     Attributes:
         position: centre of the cylinder [m] in the world; orientation: its rotation matrix
@@ -105,7 +106,7 @@ class Scene:
     ``holder`` that holds the bottle through a soft weld (equality ``hold``) until released."""
 
     table: Table | None = None
-    bottle: Bottle | None = None
+    bottle: GraspObject | None = None
     holder: bool = False
 
 

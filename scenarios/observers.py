@@ -60,7 +60,7 @@ class TrialRow:
     outcome: str
     grasped: bool  # Table 2's criterion: confirmed within HELD_DISTANCE of x*
     held: bool  # still in the hand after the pour (= success)
-    region: str  # the start side: palmar | dorsal
+    side: str  # the start side (the hand's side facing the object): palmar | dorsal
     time_to_grasp: float | None  # [s] of the confirmation
     object_peak_speed: float  # [m/s]
     distance_at_confirmation: float | None  # [m] object to x*

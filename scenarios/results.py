@@ -129,24 +129,24 @@ def mcnemar(first: list[bool], second: list[bool]) -> dict[str, Any]:
 
 
 def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
-    """Success rate with its 95 % interval, by start region and failure class.
+    """Success rate with its 95 % interval, by start side and failure class.
 
-    Rows need ``outcome`` (``success`` or a failure class) and may have ``region``.
+    Rows need ``outcome`` (``success`` or a failure class) and may have ``side`` (the start side).
     """
     trials = len(rows)
     successes = sum(1 for r in rows if r["outcome"] == SUCCESS)
     low, high = wilson_interval(successes, trials)
-    by_region: dict[str, dict[str, Any]] = {}
-    for region in sorted({str(r.get("region", "all")) for r in rows}):
-        chosen = [r for r in rows if str(r.get("region", "all")) == region]
+    by_side: dict[str, dict[str, Any]] = {}
+    for side in sorted({str(r.get("side", "all")) for r in rows}):
+        chosen = [r for r in rows if str(r.get("side", "all")) == side]
         wins = sum(1 for r in chosen if r["outcome"] == SUCCESS)
-        by_region[region] = {"trials": len(chosen), "successes": wins, "success_rate": wins / len(chosen)}
+        by_side[side] = {"trials": len(chosen), "successes": wins, "success_rate": wins / len(chosen)}
     failures = Counter(str(r["outcome"]) for r in rows if r["outcome"] != SUCCESS)
     return {
         "trials": trials,
         "successes": successes,
         "success_rate": successes / trials if trials else 0.0,
         "ci95": [low, high],
-        "by_region": by_region,
+        "by_side": by_side,
         "failures": dict(sorted(failures.items())),
     }

@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams, SequenceParams
-from fingerflow.robots.scene import Bottle
+from fingerflow.robots.scene import GraspObject
 from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec, load_spec
 from fingerflow.scenarios.task import TASKS, task_for
 from fingerflow.scenarios.tracker import TrackerParams
@@ -50,8 +50,8 @@ MAX_TRIALS = 100_000
 MAX_DURATION_S = 3600.0
 MAX_SEED = 2**63 - 1
 # The object's defaults unless the kind (its task's object_defaults) or the file says otherwise:
-# the paper's ketchup bottle, as robots.scene.Bottle defines it (one source).
-_BOTTLE = Bottle()
+# the paper's ketchup bottle, as robots.scene.GraspObject defines it (one source).
+_BOTTLE = GraspObject()
 OBJECT = {key: getattr(_BOTTLE, key) for key in ("radius", "height", "mass", "friction", "com_offset", "round_base")}
 
 
@@ -86,7 +86,7 @@ class Scenario:
     duration: float
     output: Path
     controller: ControllerSpec
-    bottle: Bottle  # the object's shape and mass (its pose is set per trial)
+    bottle: GraspObject  # the object's shape and mass (its pose is set per trial)
     tracker: TrackerParams
     sequence: SequenceParams
     setup: dict[str, Any]
@@ -180,7 +180,7 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
 ROBOTS = ("neodavid", "allegro_xarm7")
 
 
-def _object(raw: Any, kind: str) -> Bottle:
+def _object(raw: Any, kind: str) -> GraspObject:
     """The ``object`` mapping over the kind's defaults, over the paper's bottle."""
     o = Fields(raw, "object")
     defaults = {**OBJECT, **task_for(kind).object_defaults}
@@ -195,7 +195,7 @@ def _object(raw: Any, kind: str) -> Bottle:
     )
     o.done()
     try:
-        return Bottle(
+        return GraspObject(
             radius=values["radius"],
             height=values["height"],
             mass=values["mass"],
@@ -208,7 +208,7 @@ def _object(raw: Any, kind: str) -> Bottle:
         raise ConfigError(f"object: {error}") from error
 
 
-def _controller(c: Fields, robot: RobotSpec, bottle: Bottle) -> ControllerSpec:
+def _controller(c: Fields, robot: RobotSpec, bottle: GraspObject) -> ControllerSpec:
     """The ``controller`` mapping: its kind, rate (dividing the plant's), IK and Finger Flow
     (over the robot's own file, itself over the paper's values; ``r_o`` is the object's radius
     and ``L`` its axis' half-length as a capsule, Assumption 1: the tracker knows the object,

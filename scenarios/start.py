@@ -33,7 +33,7 @@ class Setup:
 
     q_arm: FloatArray
     scene: Scene
-    region: str  # palmar | dorsal
+    side: str  # the hand's side facing the object at the start: palmar | dorsal
     bottle_velocity: FloatArray  # initial linear velocity of the object [m/s]
     pushes: list[tuple[float, FloatArray]]  # (time [s], velocity change [m/s]) of disturbances
     holder_path: list[tuple[float, FloatArray]]  # (time, holder position) waypoints (handover)

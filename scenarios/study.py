@@ -178,7 +178,7 @@ def cell_figures(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "failures": dict(sorted(failures.items())),
     }
     for side in SIDES:
-        chosen = [r for r in rows if r.get("region") == side]
+        chosen = [r for r in rows if r.get("side") == side]
         out[side] = {
             "successes": sum(1 for r in chosen if r["outcome"] == "success"),
             "grasped": sum(1 for r in chosen if r.get("grasped")),

@@ -27,7 +27,7 @@ from fingerflow._checks import FloatArray
 
 if TYPE_CHECKING:
     from fingerflow.robots.plant import Plant
-    from fingerflow.robots.scene import Bottle, Table
+    from fingerflow.robots.scene import GraspObject, Table
     from fingerflow.scenarios.spec import Scenario
 
 
@@ -39,7 +39,7 @@ class Placement:
     start side when the kind decides it (the tabletop: the hand's side facing the table's
     object)."""
 
-    bottle: Bottle
+    bottle: GraspObject
     table: Table | None = None
     velocity: FloatArray = field(default_factory=lambda: np.zeros(3))
     pushes: list[tuple[float, FloatArray]] = field(default_factory=list)
@@ -59,7 +59,7 @@ class Draw:
     rng: np.random.Generator
     hand: FloatArray
     centre: FloatArray
-    bottle: Bottle
+    bottle: GraspObject
 
 
 @dataclass

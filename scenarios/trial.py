@@ -128,7 +128,7 @@ class Trial:
         counts = self.carrier.ik_counts()
         confirmed = book.confirmed_at is not None
         return TrialRow(
-            trial=self.trial, outcome=outcome, grasped=grasped, held=held, region=self.setup.region,
+            trial=self.trial, outcome=outcome, grasped=grasped, held=held, side=self.setup.side,
             time_to_grasp=book.confirmed_at, object_peak_speed=book.peak_speed,
             distance_at_confirmation=book.distance_at_confirm if confirmed else None, in_cage=book.in_cage(),
             closest_distance=book.closest, first_touch=book.first_touch, ik_fallbacks=counts.get("fallback", 0),

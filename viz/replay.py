@@ -12,7 +12,7 @@ from pathlib import Path
 
 import meshcat
 import numpy as np
-from fingerflow.robots.scene import Bottle, Table
+from fingerflow.robots.scene import GraspObject, Table
 from fingerflow.robots.spec import RobotSpec, load_spec
 from fingerflow.viz import html
 from fingerflow.viz.scene import State, TrialScene, layer_path
@@ -40,7 +40,7 @@ class Trajectory:
     x: FloatArray
     twist: FloatArray
     spec: RobotSpec
-    bottle: Bottle
+    bottle: GraspObject
     table: Table | None
     attractor: FloatArray
 
@@ -96,7 +96,7 @@ def load(path: str | Path) -> Trajectory:
         x=arrays["x"],
         twist=arrays["twist"],
         spec=spec,
-        bottle=Bottle(radius=radius, height=height),
+        bottle=GraspObject(radius=radius, height=height),
         table=None
         if table.size == 0
         else Table(position=(float(table[0]), float(table[1])), height=float(table[2]), radius=float(table[3])),

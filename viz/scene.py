@@ -17,7 +17,7 @@ import meshcat.geometry as g
 import numpy as np
 import pinocchio as pin
 from fingerflow.robots.pinocchio_model import PinocchioRobot, load_geometry
-from fingerflow.robots.scene import Bottle, Table
+from fingerflow.robots.scene import GraspObject, Table
 from fingerflow.robots.spec import RobotSpec
 from pinocchio.visualize import MeshcatVisualizer
 
@@ -87,7 +87,7 @@ class TrialScene:
         vis: meshcat.Visualizer,
         spec: RobotSpec,
         ff: FingerFlow,
-        bottle: Bottle | None,
+        bottle: GraspObject | None,
         table: Table | None,
         hidden: tuple[str, ...] = (),
     ) -> None:
@@ -103,7 +103,7 @@ class TrialScene:
         self._to_pin = chain.to_pin  # the full joint vector as Pinocchio's configuration
         self._trail: list[FloatArray] = []
 
-    def restart(self, ff: FingerFlow, bottle: Bottle | None, table: Table | None) -> None:
+    def restart(self, ff: FingerFlow, bottle: GraspObject | None, table: Table | None) -> None:
         """Show another trial: its Finger Flow, object and table (the robot stays loaded)."""
         self.ff, self.bottle, self.table = ff, bottle, table
         self._trail = []

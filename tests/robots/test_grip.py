@@ -7,10 +7,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from fingerflow.robots.grip import GRAVITY_DIRECTIONS, grip_check, object_rotation
-from fingerflow.robots.scene import Bottle
+from fingerflow.robots.scene import GraspObject
 from fingerflow.robots.spec import RobotSpec
 
-ROLY_POLY = Bottle(radius=0.03, height=0.2, mass=0.4, com_offset=-0.085, round_base=True)
+ROLY_POLY = GraspObject(radius=0.03, height=0.2, mass=0.4, com_offset=-0.085, round_base=True)
 
 
 @pytest.mark.parametrize("gravity", GRAVITY_DIRECTIONS)

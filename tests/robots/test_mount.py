@@ -8,7 +8,7 @@ import pinocchio as pin
 import pytest
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.plant import Plant
-from fingerflow.robots.scene import Bottle, Scene, Table
+from fingerflow.robots.scene import GraspObject, Scene, Table
 from fingerflow.robots.spec import RobotSpec
 
 from fingerflow._yaml import ConfigError
@@ -54,7 +54,7 @@ def test_a_floating_hand_stops_at_what_holds_it_up(neodavid: RobotSpec) -> None:
 def test_a_floating_hand_drags_an_object_by_friction(neodavid: RobotSpec) -> None:
     """Contacts see the floating hand's velocity (unlike a mocap body's, which drags nothing):
     a palm lowered onto a squat box-like bottle and moved sideways carries it along."""
-    puck = Bottle(position=(0.55, -0.2, 1.03), radius=0.04, height=0.06, mass=0.1, friction=0.3)
+    puck = GraspObject(position=(0.55, -0.2, 1.03), radius=0.04, height=0.06, mass=0.1, friction=0.3)
     spec = neodavid
     plant = Plant(spec.with_plant(mount="floating"), Scene(table=Table(), bottle=puck))
     hand = np.eye(4)
@@ -83,7 +83,9 @@ def test_a_floating_hand_lifts_a_bottle_in_a_side_grasp_without_slip(neodavid: R
     grasp, lifted 10 cm and carried 30 cm, stays within 1 cm of where it was closed."""
     spec = neodavid.with_plant(mount="floating")
     ff = spec.finger_flow
-    bottle = Bottle(position=(0.4, -0.2, 1.0001), radius=0.03, height=0.2, mass=0.4, com_offset=-0.085, round_base=True)
+    bottle = GraspObject(
+        position=(0.4, -0.2, 1.0001), radius=0.03, height=0.2, mass=0.4, com_offset=-0.085, round_base=True
+    )
     plant = Plant(spec, Scene(table=Table(position=(0.4, -0.2), height=0.9, radius=0.4), bottle=bottle))
     rotation = ff.desired_rotation.T  # the upright bottle at ᴴR_d in {H}
     hand = np.eye(4)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from fingerflow.robots.plant import Plant
-from fingerflow.robots.scene import Bottle, Scene
+from fingerflow.robots.scene import GraspObject, Scene
 from fingerflow.robots.spec import RobotSpec
 
 
@@ -50,7 +50,7 @@ def test_no_contact_no_torque_and_a_press_is_felt(neodavid: RobotSpec) -> None:
     hand = free.frame_pose("hand")
     where = hand[:3, :3] @ np.array([0.09, 0.0, 0.045]) + hand[:3, 3]
     axis = hand[:3, :3] @ neodavid.finger_flow.desired_rotation
-    pressed = Plant(neodavid, Scene(bottle=Bottle(position=tuple(where), orientation=axis)))
+    pressed = Plant(neodavid, Scene(bottle=GraspObject(position=tuple(where), orientation=axis)))
     pressed.model.body_gravcomp[pressed.model.body("bottle").id] = 1.0
     felt = only_bottle = 0
     for _ in range(30):
@@ -67,7 +67,7 @@ def _hold_in_power_grasp(spec: RobotSpec, seconds: float) -> tuple[float, float]
     probe = Plant(spec)
     hand = probe.frame_pose("hand")
     x_star = np.array([0.0, 0.0, spec.finger_flow.flow.attractor_height])
-    bottle = Bottle(
+    bottle = GraspObject(
         position=tuple(hand[:3, :3] @ x_star + hand[:3, 3]),
         orientation=hand[:3, :3] @ spec.finger_flow.desired_rotation,
     )
@@ -109,7 +109,7 @@ def test_a_bottle_in_the_power_grasp_stays_near_the_attractor(neodavid: RobotSpe
 def test_a_task_moves_the_scene_by_name(spec: RobotSpec) -> None:
     """The holder's weld released, the holder moved, the bottle pushed: by name, whatever
     else the model holds (a floating hand adds its own weld and mocap target)."""
-    bottle = Bottle(position=(0.6, 0.0, 0.4))
+    bottle = GraspObject(position=(0.6, 0.0, 0.4))
     for mount in ("arm", "floating"):
         plant = Plant(spec.with_plant(mount=mount), Scene(bottle=bottle, holder=True))
         hold = plant.model.equality("hold").id

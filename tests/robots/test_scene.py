@@ -3,13 +3,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from fingerflow.robots.plant import Plant
-from fingerflow.robots.scene import TABLE_THICKNESS, Bottle, Scene, Table
+from fingerflow.robots.scene import TABLE_THICKNESS, GraspObject, Scene, Table
 from fingerflow.robots.spec import RobotSpec
 
 
 def test_a_bottle_stands_on_a_table_of_the_given_height(neodavid: RobotSpec) -> None:
     table = Table(position=(0.7, 0.4), height=0.9)
-    bottle = Bottle(position=(0.7, 0.4, 0.9 + 0.15 + 0.002), mass=0.5)
+    bottle = GraspObject(position=(0.7, 0.4, 0.9 + 0.15 + 0.002), mass=0.5)
     plant = Plant(neodavid, Scene(table=table, bottle=bottle))
     plant.step(np.zeros(5), neodavid.finger_configuration("hand_cage"), steps=1000)
     centre = plant.body_pose("bottle")[:3, 3]
@@ -20,7 +20,7 @@ def test_a_bottle_stands_on_a_table_of_the_given_height(neodavid: RobotSpec) -> 
 
 
 def test_the_centre_of_mass_is_settable(neodavid: RobotSpec) -> None:
-    bottle = Bottle(position=(2.0, 0.0, 1.0), com_offset=-0.1)
+    bottle = GraspObject(position=(2.0, 0.0, 1.0), com_offset=-0.1)
     plant = Plant(neodavid, Scene(bottle=bottle))
     body = plant.model.body("bottle").id
     assert np.allclose(plant.model.body_ipos[body], [0.0, 0.0, -0.1])
@@ -28,16 +28,16 @@ def test_the_centre_of_mass_is_settable(neodavid: RobotSpec) -> None:
 
 
 def test_the_bottle_sets_its_friction_against_the_hand_and_the_table(neodavid: RobotSpec) -> None:
-    def frictions(bottle: Bottle) -> tuple[set[float], float]:
+    def frictions(bottle: GraspObject) -> tuple[set[float], float]:
         model = Plant(neodavid, Scene(bottle=bottle)).model
         pads = {float(model.geom_friction[g, 0]) for g in range(model.ngeom) if model.geom_priority[g] == 1}
         return pads, float(model.geom_friction[model.geom("bottle").id, 0])
 
-    assert frictions(Bottle(position=(2.0, 0.0, 1.0), friction=0.4)) == ({neodavid.plant.pads.friction[0]}, 0.4)
+    assert frictions(GraspObject(position=(2.0, 0.0, 1.0), friction=0.4)) == ({neodavid.plant.pads.friction[0]}, 0.4)
     # the pads win every hand contact (priority), so the bottle's grip on the hand is theirs
-    assert frictions(Bottle(position=(2.0, 0.0, 1.0), friction=0.4, hand_friction=2.4)) == ({2.4}, 0.4)
+    assert frictions(GraspObject(position=(2.0, 0.0, 1.0), friction=0.4, hand_friction=2.4)) == ({2.4}, 0.4)
     with pytest.raises(ValueError, match=r"bottle.hand_friction must be > 0, got 0.0"):
-        Bottle(hand_friction=0.0)
+        GraspObject(hand_friction=0.0)
 
 
 def test_a_roly_poly_rocks_in_place_where_a_flat_one_slides(neodavid: RobotSpec) -> None:
@@ -46,7 +46,7 @@ def test_a_roly_poly_rocks_in_place_where_a_flat_one_slides(neodavid: RobotSpec)
     "swing like a Roly-Poly toy"); on a flat base it slides without rocking."""
     tilts = {}
     for round_base in (True, False):
-        bottle = Bottle(
+        bottle = GraspObject(
             position=(1.5, 0.0, 1.0 + 0.1 + 1e-4),
             radius=0.03,
             height=0.2,
@@ -71,7 +71,7 @@ def test_a_roly_poly_rocks_in_place_where_a_flat_one_slides(neodavid: RobotSpec)
 
 def test_a_hung_bottle_swings_on_its_rope(neodavid: RobotSpec) -> None:
     anchor = (1.5, 0.0, 2.0)
-    bottle = Bottle(position=(1.7, 0.0, 1.35), rope_anchor=anchor)  # rope taut, off the vertical
+    bottle = GraspObject(position=(1.7, 0.0, 1.35), rope_anchor=anchor)  # rope taut, off the vertical
     length = float(np.linalg.norm(np.array([1.7, 0.0, 1.5]) - anchor))
     plant = Plant(neodavid, Scene(bottle=bottle))
     xs = []
@@ -85,10 +85,10 @@ def test_a_hung_bottle_swings_on_its_rope(neodavid: RobotSpec) -> None:
 
 def test_bad_scene_values_are_named() -> None:
     with pytest.raises(ValueError, match=r"bottle.radius must be > 0, got -0.01"):
-        Bottle(radius=-0.01)
+        GraspObject(radius=-0.01)
     with pytest.raises(ValueError, match=r"table.height must be > 0, got 0.0"):
         Table(height=0.0)
     with pytest.raises(ValueError, match=r"bottle.orientation must be a rotation matrix"):
-        Bottle(orientation=np.diag([1.0, 1.0, -1.0]))
+        GraspObject(orientation=np.diag([1.0, 1.0, -1.0]))
     with pytest.raises(ValueError, match=r"bottle.com_offset must lie inside the bottle"):
-        Bottle(com_offset=0.2)
+        GraspObject(com_offset=0.2)

@@ -25,14 +25,14 @@ def test_rows_survive_a_reopen_and_a_cut_line_is_dropped(tmp_path: Path) -> None
 
 def test_summary_counts_regions_and_failures() -> None:
     rows = [
-        {"trial": 0, "outcome": "success", "region": "palmar"},
-        {"trial": 1, "outcome": "success", "region": "dorsal"},
-        {"trial": 2, "outcome": "knocked_away", "region": "dorsal"},
-        {"trial": 3, "outcome": "timeout", "region": "dorsal"},
+        {"trial": 0, "outcome": "success", "side": "palmar"},
+        {"trial": 1, "outcome": "success", "side": "dorsal"},
+        {"trial": 2, "outcome": "knocked_away", "side": "dorsal"},
+        {"trial": 3, "outcome": "timeout", "side": "dorsal"},
     ]
     summary = summarise(rows)
     assert summary["trials"] == 4 and summary["successes"] == 2 and summary["success_rate"] == 0.5
-    assert summary["by_region"]["dorsal"] == {"trials": 3, "successes": 1, "success_rate": pytest.approx(1 / 3)}
+    assert summary["by_side"]["dorsal"] == {"trials": 3, "successes": 1, "success_rate": pytest.approx(1 / 3)}
     assert summary["failures"] == {"knocked_away": 1, "timeout": 1}
     low, high = summary["ci95"]
     assert low < 0.5 < high

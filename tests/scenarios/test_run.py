@@ -110,7 +110,7 @@ def test_run_prints_the_summary_as_json(tmp_path: Path, capsys) -> None:  # type
     path = _scenario_file(tmp_path, "tabletop", output=str(tmp_path / "out"))
     assert main(["run", str(path), "--trials", "2", "--json", "--no-progress"]) == 0
     summary = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
-    for key in ("trials", "successes", "success_rate", "ci95", "by_region", "failures", "realtime_factor"):
+    for key in ("trials", "successes", "success_rate", "ci95", "by_side", "failures", "realtime_factor"):
         assert key in summary
     assert summary["trials"] == 2 and (tmp_path / "out" / "summary.json").exists()
     assert (tmp_path / "out" / "outcomes.png").stat().st_size > 1000

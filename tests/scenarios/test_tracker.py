@@ -3,7 +3,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from fingerflow.robots.plant import Plant
-from fingerflow.robots.scene import Bottle, Scene
+from fingerflow.robots.scene import GraspObject, Scene
 from fingerflow.robots.spec import load_spec
 from fingerflow.scenarios.tracker import Tracker, TrackerParams
 
@@ -71,11 +71,11 @@ def test_dropouts_and_occlusion_hold_then_lose_the_track() -> None:
 
 def test_the_head_camera_sees_a_bottle_unless_something_is_in_between() -> None:
     spec = load_spec("neodavid")
-    plant = Plant(spec, Scene(bottle=Bottle(position=(0.9, -0.4, 1.0))))
+    plant = Plant(spec, Scene(bottle=GraspObject(position=(0.9, -0.4, 1.0))))
     assert plant.sees("bottle")
     camera = plant.frame_pose("camera")[:3, 3]
     behind_hand = plant.frame_pose("hand")[:3, 3] + 0.6 * (plant.frame_pose("hand")[:3, 3] - camera)
-    hidden = Plant(spec, Scene(bottle=Bottle(position=tuple(behind_hand))))
+    hidden = Plant(spec, Scene(bottle=GraspObject(position=tuple(behind_hand))))
     assert not hidden.sees("bottle")
 
 

@@ -22,7 +22,7 @@ def test_a_short_trial_runs_and_reports(kind: str, tmp_path: Path) -> None:
     the trajectory shows (its start, its closest approach, no grasp in that time)."""
     scenario = scenario_from_dict({"kind": kind, "duration": 0.5, "seed": 3}, tmp_path, kind)
     row = run_trial(scenario, 0, tmp_path / "trajectories")
-    assert row["trial"] == 0 and row["outcome"] in OUTCOMES and row["region"] in ("palmar", "dorsal")
+    assert row["trial"] == 0 and row["outcome"] in OUTCOMES and row["side"] in ("palmar", "dorsal")
     assert row["simulated_s"] == pytest.approx(0.5, abs=0.002)
     saved = np.load(tmp_path / "trajectories" / "trial_00000.npz")
     assert saved["q"].shape[1] == len(scenario.robot.full_joints) and len(saved["t"]) >= 40
@@ -139,7 +139,7 @@ def test_finger_flow_grasps_from_dorsal_starts_where_pbvs_does_not(tmp_path: Pat
         scenario = scenario_from_dict(data, tmp_path, kind).with_trials(output=tmp_path / kind)
         run_scenario(scenario, workers=2, progress=False, plots=False)
         rows[kind] = ResultsFile(tmp_path / kind / "results.jsonl").rows()
-    assert all(r["region"] == "dorsal" for r in rows["ff"] + rows["pbvs"])
+    assert all(r["side"] == "dorsal" for r in rows["ff"] + rows["pbvs"])
     near = {k: sum(r["closest_distance"] < 0.03 for r in v) for k, v in rows.items()}
     wins = {k: sum(r["outcome"] == "success" for r in v) for k, v in rows.items()}
     outcomes = {k: [r["outcome"] for r in v] for k, v in rows.items()}
