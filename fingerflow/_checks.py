@@ -7,6 +7,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from fingerflow._yaml import check_number
+
 FloatArray = NDArray[np.float64]
 
 
@@ -53,21 +55,6 @@ def as_array(name: str, value: Any, shape: tuple[int | None, ...]) -> FloatArray
 
 
 def positive(name: str, value: Any) -> float:
-    """Return ``value`` as a float if it is finite and > 0, else raise naming ``name``."""
-    number = finite(name, value)
-    if number <= 0.0:
-        raise ValueError(f"{name} must be > 0, got {number!r}")
-    return number
-
-
-def finite(name: str, value: Any) -> float:
-    """Return ``value`` as a finite float, else raise naming ``name``."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise ValueError(f"{name} must be a number, got {_describe(value)}")
-    try:
-        number = float(value)
-    except OverflowError:
-        raise ValueError(f"{name} must be finite, got an integer of {len(str(abs(int(value))))} digits") from None
-    if not np.isfinite(number):
-        raise ValueError(f"{name} must be finite, got {number!r}")
-    return number
+    """Return ``value`` as a float if it is a finite number > 0, else raise ``ValueError``
+    (a :class:`~fingerflow.ConfigError`) naming ``name``: the parameter files' check."""
+    return check_number(name, value, minimum=0.0, exclusive=True)

@@ -36,7 +36,7 @@ def test_the_bottle_sets_its_friction_against_the_hand_and_the_table(neodavid: R
     assert frictions(GraspObject(position=(2.0, 0.0, 1.0), friction=0.4)) == ({neodavid.plant.pads.friction[0]}, 0.4)
     # the pads win every hand contact (priority), so the bottle's grip on the hand is theirs
     assert frictions(GraspObject(position=(2.0, 0.0, 1.0), friction=0.4, hand_friction=2.4)) == ({2.4}, 0.4)
-    with pytest.raises(ValueError, match=r"bottle.hand_friction must be > 0, got 0.0"):
+    with pytest.raises(ValueError, match=r"bottle.hand_friction: must be > 0.0, got 0.0"):
         GraspObject(hand_friction=0.0)
 
 
@@ -84,9 +84,9 @@ def test_a_hung_bottle_swings_on_its_rope(neodavid: RobotSpec) -> None:
 
 
 def test_bad_scene_values_are_named() -> None:
-    with pytest.raises(ValueError, match=r"bottle.radius must be > 0, got -0.01"):
+    with pytest.raises(ValueError, match=r"bottle.radius: must be > 0.0, got -0.01"):
         GraspObject(radius=-0.01)
-    with pytest.raises(ValueError, match=r"table.height must be > 0, got 0.0"):
+    with pytest.raises(ValueError, match=r"table.height: must be > 0.0, got 0.0"):
         Table(height=0.0)
     with pytest.raises(ValueError, match=r"bottle.orientation must be a rotation matrix"):
         GraspObject(orientation=np.diag([1.0, 1.0, -1.0]))
