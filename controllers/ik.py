@@ -196,8 +196,10 @@ def scale_into(velocity: FloatArray, lower: FloatArray, upper: FloatArray) -> Fl
     return np.clip(scale * velocity, lower, upper)
 
 
-class DifferentialIK:
-    """The QP differential IK (module docstring) for one robot, frame and set of active joints."""
+class ArmIK:
+    """What every differential IK of the stack holds: its parameters, the arm model of the
+    active joints for ``frame``, the preferred posture and the control rate [Hz] (each command
+    is held ``1/rate_hz`` [s], over which the limits must hold)."""
 
     def __init__(
         self,
@@ -210,13 +212,28 @@ class DifferentialIK:
     ) -> None:
         self.params = params or IKParams.default()
         self.arm = ArmModel(robot, frame, active)
-        n = self.arm.n
         if not (isinstance(rate_hz, (int, float)) and math.isfinite(rate_hz) and rate_hz > 0.0):
             raise ValueError(f"rate_hz must be a finite rate > 0 [Hz], got {rate_hz!r}")
-        self.rate_hz = float(rate_hz)  # the control rate: each command is held 1/rate_hz [s]
+        self.rate_hz = float(rate_hz)
+        self.posture = self.arm.preferred(posture)
+
+
+class DifferentialIK(ArmIK):
+    """The QP differential IK (module docstring) for one robot, frame and set of active joints."""
+
+    def __init__(
+        self,
+        robot: PinocchioRobot,
+        params: IKParams | None = None,
+        frame: str = "hand",
+        active: tuple[str, ...] | None = None,
+        posture: FloatArray | None = None,
+        rate_hz: float = CONTROL_RATE_HZ,
+    ) -> None:
+        super().__init__(robot, params, frame, active, posture, rate_hz)
+        n = self.arm.n
         if n < 4:
             raise ValueError(f"the IK needs at least 4 active joints (3 for the translation), got {n}")
-        self.posture = self.arm.preferred(posture)
         self.solver_name = self.params.solver
         self._qp: QPSolver = make_solver(self.params.solver, n + 1, 3)
         self._soft: QPSolver = make_solver(self.params.solver, n, 0)

@@ -10,9 +10,10 @@ is scaled into the joint limits like the QP's fallback. No limits are part of Eq
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
-from fingerflow.controllers.ik import ArmModel, IKResult, scale_into, velocity_bounds
-from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams
+from fingerflow.controllers.ik import ArmIK, IKResult, scale_into, velocity_bounds
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 
 from fingerflow._checks import FloatArray
@@ -26,24 +27,13 @@ def damped_pseudo_inverse(jac: FloatArray, sigma0: float = 0.01, mu_max: float =
     return out
 
 
-class PseudoInverseIK:
-    """Eq. (22) for the active joints of a robot (``translation_only`` as in footnote 7)."""
+class PseudoInverseIK(ArmIK):
+    """Eq. (22) for the active joints of a robot (``translation_only`` as in footnote 7; the
+    other arguments are :class:`~fingerflow.controllers.ik.ArmIK`'s)."""
 
-    def __init__(
-        self,
-        robot: PinocchioRobot,
-        params: IKParams | None = None,
-        frame: str = "hand",
-        active: tuple[str, ...] | None = None,
-        translation_only: bool = True,
-        posture: FloatArray | None = None,
-        rate_hz: float = CONTROL_RATE_HZ,
-    ) -> None:
-        self.params = params or IKParams.default()
-        self.rate_hz = float(rate_hz)  # the control rate: each command is held 1/rate_hz [s]
-        self.arm = ArmModel(robot, frame, active)
+    def __init__(self, robot: PinocchioRobot, translation_only: bool = True, **arm: Any) -> None:
+        super().__init__(robot, **arm)
         self.translation_only = translation_only
-        self.posture = self.arm.preferred(posture)
 
     def solve(self, q: FloatArray, twist: FloatArray, null_velocity: FloatArray | None = None) -> IKResult:
         """``q̇_{a,r}``; ``null_velocity`` defaults to the posture task ``K_p (q_pref - q)``."""
