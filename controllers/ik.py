@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 from collections import Counter
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -221,16 +222,9 @@ class ArmIK:
 class DifferentialIK(ArmIK):
     """The QP differential IK (module docstring) for one robot, frame and set of active joints."""
 
-    def __init__(
-        self,
-        robot: PinocchioRobot,
-        params: IKParams | None = None,
-        frame: str = "hand",
-        active: tuple[str, ...] | None = None,
-        posture: FloatArray | None = None,
-        rate_hz: float = CONTROL_RATE_HZ,
-    ) -> None:
-        super().__init__(robot, params, frame, active, posture, rate_hz)
+    def __init__(self, robot: PinocchioRobot, params: IKParams | None = None, **arm: Any) -> None:
+        """``arm``: :class:`ArmIK`'s ``frame``, ``active``, ``posture``, ``rate_hz``."""
+        super().__init__(robot, params, **arm)
         n = self.arm.n
         if n < 4:
             raise ValueError(f"the IK needs at least 4 active joints (3 for the translation), got {n}")
