@@ -21,8 +21,8 @@ import pinocchio as pin
 from fingerflow.controllers.ik import DifferentialIK
 from fingerflow.controllers.params import IKParams
 from fingerflow.controllers.qp import SOLVERS
+from fingerflow.robots.load import load_spec
 from fingerflow.robots.pinocchio_model import PinocchioRobot
-from fingerflow.robots.spec import load_spec
 
 from fingerflow.controller import FingerFlow
 from fingerflow.kinematic import random_rotation

@@ -20,8 +20,8 @@ def cmd_fuzz(args: argparse.Namespace) -> dict[str, Any]:
     import numpy as np
     from fingerflow.controllers.fuzz import fuzz_solve
     from fingerflow.controllers.ik import DifferentialIK
+    from fingerflow.robots.load import load_spec
     from fingerflow.robots.pinocchio_model import PinocchioRobot
-    from fingerflow.robots.spec import load_spec
 
     from fingerflow.controller import FingerFlow
     from fingerflow.fuzz import fuzz_step

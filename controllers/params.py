@@ -126,7 +126,7 @@ class SequenceParams:
     @staticmethod
     def default() -> SequenceParams:
         """neoDavid's (Table D.10)."""
-        from fingerflow.robots.spec import load_spec
+        from fingerflow.robots.load import load_spec
 
         return SequenceParams.for_robot(load_spec("neodavid"))
 

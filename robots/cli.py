@@ -7,7 +7,7 @@ import argparse
 from typing import Any
 
 import numpy as np
-from fingerflow.robots.spec import available, load_spec
+from fingerflow.robots.load import available, load_spec
 
 from fingerflow import cli
 from fingerflow.cli import add_command, closing_arguments, closing_command

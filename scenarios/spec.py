@@ -31,8 +31,9 @@ from pathlib import Path
 from typing import Any
 
 from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams, SequenceParams
+from fingerflow.robots.load import load_spec
 from fingerflow.robots.scene import GraspObject
-from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec, load_spec
+from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec
 from fingerflow.scenarios.task import TASKS, task_for
 from fingerflow.scenarios.tracker import TrackerParams
 

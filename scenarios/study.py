@@ -137,7 +137,7 @@ def load_study(path: str | Path, trials: int | None = None, seed: int = 0) -> St
 
 def _hull_over(scenario: dict[str, Any], over: dict[str, Any], where: str) -> dict[str, Any]:
     """The robot's hull file (or the scenario's hull mapping) with ``over`` applied."""
-    from fingerflow.robots.spec import load_spec
+    from fingerflow.robots.load import load_spec
 
     robot_field = scenario.get("robot", "neodavid")
     robot = load_spec(str(robot_field.get("name", "neodavid") if isinstance(robot_field, dict) else robot_field))

@@ -8,7 +8,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from fingerflow.robots.spec import load_spec
+from fingerflow.robots.load import load_spec
 
 from fingerflow.cage import cylinder_half_length, spun
 from fingerflow.closing import closing_check, closing_starts, finger_gain_candidates

@@ -6,7 +6,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from fingerflow.robots.spec import load_spec
+from fingerflow.robots.load import load_spec
 
 from fingerflow.controller import FingerFlow
 from fingerflow.extent import axis_offsets, extent_flow, extent_flow_batch

@@ -73,7 +73,7 @@ def cmd_replay(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def cmd_field(args: argparse.Namespace) -> dict[str, Any]:
-    from fingerflow.robots.spec import load_spec
+    from fingerflow.robots.load import load_spec
     from fingerflow.viz import fields
 
     from fingerflow.controller import FingerFlow

@@ -12,8 +12,9 @@ from pathlib import Path
 
 import meshcat
 import numpy as np
+from fingerflow.robots.load import load_spec
 from fingerflow.robots.scene import GraspObject, Table
-from fingerflow.robots.spec import RobotSpec, load_spec
+from fingerflow.robots.spec import RobotSpec
 from fingerflow.viz import html
 from fingerflow.viz.scene import State, TrialScene, layer_path
 from fingerflow.viz.window import recorder

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from fingerflow.robots.load import load_spec
 from fingerflow.robots.pinocchio_model import PinocchioRobot
-from fingerflow.robots.spec import load_spec
 
 from fingerflow.controller import FingerFlow
 

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import pytest
+from fingerflow.robots.load import available, load_spec
 from fingerflow.robots.pinocchio_model import PinocchioRobot
-from fingerflow.robots.spec import RobotSpec, available, load_spec
+from fingerflow.robots.spec import RobotSpec
 
 ROBOTS = ("neodavid", "allegro_xarm7")
 

@@ -45,7 +45,7 @@ def test_the_readmes_coverage_figures_are_the_commands(name: str) -> None:
     """Issue 16: a README quoted coverage figures the command no longer gave (88.1 % against
     78.5 %): each figure is recomputed here and must match within 1 point."""
     from fingerflow.robots.check import hull_coverage
-    from fingerflow.robots.spec import load_spec
+    from fingerflow.robots.load import load_spec
 
     spec = load_spec(name)
     text = (spec.folder / "README.md").read_text()

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from fingerflow.robots.coverage import hand_primitives
 from fingerflow.robots.finger_clearance import FingerClearance
-from fingerflow.robots.spec import load_spec
+from fingerflow.robots.load import load_spec
 
 from fingerflow.cage import spun
 

@@ -5,7 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from fingerflow.robots.spec import ROBOTS_DIR, RobotSpec, available, load_spec
+from fingerflow.robots.load import available, load_spec
+from fingerflow.robots.spec import ROBOTS_DIR, RobotSpec
 
 from fingerflow._yaml import ConfigError
 

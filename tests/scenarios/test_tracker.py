@@ -2,9 +2,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from fingerflow.robots.load import load_spec
 from fingerflow.robots.plant import Plant
 from fingerflow.robots.scene import GraspObject, Scene
-from fingerflow.robots.spec import load_spec
 from fingerflow.scenarios.tracker import Tracker, TrackerParams
 
 from fingerflow._yaml import ConfigError

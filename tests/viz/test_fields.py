@@ -7,7 +7,7 @@ from pathlib import Path
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
-from fingerflow.robots.spec import load_spec
+from fingerflow.robots.load import load_spec
 from fingerflow.viz import fields
 
 from fingerflow.controller import FingerFlow
