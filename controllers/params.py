@@ -132,22 +132,44 @@ class SequenceParams:
 
     @staticmethod
     def from_dict(data: Any, n_arm: int, where: str = "sequence") -> SequenceParams:
+        """A mapping's fields (postures in degrees for ``n_arm`` active joints); the checks are
+        the type's (``__post_init__``), named here under ``where``."""
         f = Fields(data, where)
-        joints_min = f.number("joints_min", minimum=1.0)
-        if joints_min != int(joints_min):
-            raise ConfigError(f"{f.where('joints_min')}: must be a whole number, got {joints_min!r}")
-        params = SequenceParams(
-            torque_min=f.number("torque_min", minimum=0.0, exclusive=True),
-            joints_min=int(joints_min),
-            hold_time=f.number("hold_time", minimum=0.0),
-            pour_posture=np.deg2rad(f.vector("pour_posture_deg", n_arm)),
-            place_posture=np.deg2rad(f.vector("place_posture_deg", n_arm)),
-            posture_gain=f.vector("posture_gain", n_arm),
-            blend_time=f.number("blend_time", minimum=0.0, exclusive=True),
-            pour_time=f.number("pour_time", minimum=0.0),
-            place_time=f.number("place_time", minimum=0.0),
-        )
+        pour = np.deg2rad(f.vector("pour_posture_deg", n_arm))
+        place = np.deg2rad(f.vector("place_posture_deg", n_arm))
+        gain = f.vector("posture_gain", n_arm)
+        try:
+            params = SequenceParams(
+                **{name: f.raw(name) for name in _SEQUENCE_BOUNDS},
+                pour_posture=pour,
+                place_posture=place,
+                posture_gain=gain,
+            )
+        except ConfigError as error:
+            raise ConfigError(f"{where}.{error}") from error
         f.done()
-        if np.any(params.posture_gain <= 0):
-            raise ConfigError(f"{where}.posture_gain: every entry must be > 0, got {list(params.posture_gain)}")
         return params
+
+    def __post_init__(self) -> None:
+        """Every field's check, however the parameters are built: the same message for the
+        same bad value."""
+        for name, (minimum, exclusive) in _SEQUENCE_BOUNDS.items():
+            value = check_number(name, getattr(self, name), minimum, exclusive)
+            if name == "joints_min":
+                if value != int(value):
+                    raise ConfigError(f"joints_min: must be a whole number, got {getattr(self, name)!r}")
+                value = int(value)
+            object.__setattr__(self, name, value)
+        if np.any(np.asarray(self.posture_gain) <= 0):
+            raise ConfigError(f"posture_gain: every entry must be > 0, got {list(self.posture_gain)}")
+
+
+# (minimum, exclusive) of each number of SequenceParams
+_SEQUENCE_BOUNDS: dict[str, tuple[float, bool]] = {
+    "torque_min": (0.0, True),
+    "joints_min": (1.0, False),
+    "hold_time": (0.0, False),
+    "blend_time": (0.0, True),
+    "pour_time": (0.0, False),
+    "place_time": (0.0, False),
+}

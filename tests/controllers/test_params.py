@@ -58,3 +58,18 @@ def test_the_ik_parameters_check_themselves(field: str, value: object, message: 
         dataclasses.replace(IKParams.default(), **changes)
     with pytest.raises(ConfigError, match=rf"^controller.ik.{message}"):
         IKParams.from_dict({field: value}, "controller.ik")
+
+
+def test_the_sequence_parameters_check_themselves() -> None:
+    import dataclasses
+
+    seq = SequenceParams.default()
+    for changes, message in (
+        ({"torque_min": 0.0}, r"torque_min: must be > 0.0, got 0.0$"),
+        ({"joints_min": 6.5}, r"joints_min: must be a whole number, got 6.5$"),
+        ({"posture_gain": np.zeros(5)}, r"posture_gain: every entry must be > 0"),
+    ):
+        with pytest.raises(ConfigError, match=rf"^{message}"):
+            dataclasses.replace(seq, **changes)
+    whole: dict[str, Any] = {"joints_min": 6.0}
+    assert dataclasses.replace(seq, **whole).joints_min == 6
