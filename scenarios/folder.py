@@ -4,7 +4,8 @@ starting over without losing anything (``--fresh``).
 * The manifest, ``run.json``, is written before the first trial: the scenario's name, kind,
   seed, controller, robot, the package version and a fingerprint of every setting a row
   depends on (not the number of trials, so a run can be extended). A folder whose manifest
-  differs is refused, naming what differs, so two runs' rows never mix.
+  differs is refused, naming what differs, so two runs' rows never mix; so is a folder that
+  holds rows but no manifest (a run nobody named, or of an older row format).
 * The lock is an OS file lock (``flock``) on ``.lock``, held while the run writes: a second
   run on the same folder fails at once, naming the process that holds it. The OS drops the
   lock when that process dies, however it dies (SIGKILL included), so a killed run never
@@ -132,6 +133,12 @@ class RunFolder:
                     "move the old run aside and start over"
                 )
             return
+        rows = self.folder / "results.jsonl"
+        if rows.exists() and rows.stat().st_size > 0:  # rows of a run that named nothing
+            raise ValueError(
+                f"--out {self.folder}: holds results of a run from before run manifests (no {MANIFEST}), which "
+                "cannot be told apart from this one; give another --out, or --fresh to move it aside and start over"
+            )
         try:
             path.write_text(json.dumps(self.manifest, indent=2, sort_keys=True) + "\n")
         except OSError as error:

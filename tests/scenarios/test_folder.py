@@ -106,3 +106,18 @@ def test_an_output_folder_that_cannot_be_made_is_one_line(
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith(f"fingerflow: error: --out {out}: ")
     assert ("Permission denied" in err) if where == "unwritable" else ("a file is in the way" in err)
+
+
+def test_rows_without_a_manifest_are_never_adopted(tmp_path: Path) -> None:
+    """A folder written before manifests (or by hand) holds rows of a run nobody named: a run
+    into it is refused, not resumed from them (its rows could be another scenario's, or of an
+    older row format)."""
+    scenario = _scenario(tmp_path)
+    scenario.output.mkdir()
+    (scenario.output / "results.jsonl").write_text('{"trial": 0, "outcome": "success", "region": "dorsal"}\n')
+    with pytest.raises(ValueError, match=r"from before run manifests .* or --fresh"):
+        RunFolder(scenario).__enter__()
+    assert not (scenario.output / MANIFEST).exists()
+    (scenario.output / "results.jsonl").write_text("")  # an empty file holds no run
+    with RunFolder(scenario):
+        pass
