@@ -83,8 +83,8 @@ class Bookkeeper:
     """What the row needs, tick by tick: the peak speed, the closest approach, the first
     touch, whether the hand touched before caging, the confirmation, the lost time, a fall."""
 
-    def __init__(self, attractor: FloatArray, gamma: Any, dt: float) -> None:
-        self.attractor, self._gamma, self._dt = attractor, gamma, dt
+    def __init__(self, attractor: FloatArray, gamma: Any, dt: float, desired: FloatArray) -> None:
+        self.attractor, self._gamma, self._dt, self._desired = attractor, gamma, dt, desired
         self.peak_speed, self.closest, self.lost_time = 0.0, math.inf, 0.0
         self.first_touch: dict[str, Any] | None = None
         self.touched_before_cage = self.fell = False
@@ -123,6 +123,8 @@ class Bookkeeper:
             "gamma": float(self._gamma(tick.q_fingers, tick.x_true)),
             "tracker_error": float(np.linalg.norm(tick.x - tick.x_true)) if tick.seen else None,
             "object_speed": tick.speed,
+            # the object's true orientation in {H} against ᴴR_d: its whole rotation and its axis [deg]
+            **_orientation_errors(tick.hand[:3, :3].T @ tick.truth[:3, :3], self._desired),
         }
 
     def outcome(self, x_end: FloatArray, fell_off: bool) -> tuple[str, bool, bool]:
@@ -179,6 +181,17 @@ class Recorder:
 
     def arrays(self) -> dict[str, Any]:
         return {k: np.asarray(v) for k, v in self.record.items()}
+
+
+def _orientation_errors(rotation: FloatArray, desired: FloatArray) -> dict[str, float]:
+    """``rotation_error_deg``, the angle of ``rotation desiredᵀ``, and ``axis_error_deg``, the
+    angle between the two z axes (the cylinder's axis) [deg]."""
+    cos = (float(np.trace(rotation @ desired.T)) - 1.0) / 2.0
+    axis = float(rotation[:, 2] @ desired[:, 2])
+    return {
+        "rotation_error_deg": math.degrees(math.acos(min(1.0, max(-1.0, cos)))),
+        "axis_error_deg": math.degrees(math.acos(min(1.0, max(-1.0, axis)))),
+    }
 
 
 def _spin(pose: FloatArray) -> float:

@@ -155,7 +155,8 @@ def simulate(scenario: Scenario, trial: int, observer: Observer | None = None) -
     docstring). ``observer``, if given, sees every tick's state (:meth:`Trial.state`)."""
     wall = time.perf_counter()
     run = Trial(scenario, trial)
-    book = Bookkeeper(run.ff.attractor, lambda q, x: run.ff.hull(q).gamma(x[None])[0], run.dt)
+    gamma = lambda q, x: run.ff.hull(q).gamma(x[None])[0]  # noqa: E731
+    book = Bookkeeper(run.ff.attractor, gamma, run.dt, run.ff.params.desired_rotation)
     recorder, end = Recorder(), scenario.duration
     while run.plant.time < end - 1e-9:
         tick = run.tick()
