@@ -48,6 +48,7 @@ TRANSLATION_WEIGHT = 1e3  # w_t of the soft QP
 MAX_LINEAR = 100.0
 MAX_ANGULAR = 100.0
 MAX_POINT_DISTANCE = 100.0
+_SQRT3 = math.sqrt(3.0)
 SCALE_WEIGHT = 1e4  # w_s: the translation's scale s outweighs any orientation or posture cost
 
 
@@ -175,7 +176,7 @@ def _bounded_twist(twist: FloatArray) -> FloatArray:
     """``twist`` scaled down, direction kept, so that ``|v| <= MAX_LINEAR`` and ``|ω| <=
     MAX_ANGULAR`` (computed without overflow for any finite input)."""
     largest = float(np.abs(twist).max())
-    if largest <= 1.0:
+    if largest * _SQRT3 <= min(MAX_LINEAR, MAX_ANGULAR):  # both norms within bounds: every tick's case
         return twist
     unit = twist / largest
     factor = min(

@@ -145,7 +145,7 @@ class Bookkeeper:
     def in_cage(self) -> str | None:
         if self.confirmed_at is None:
             return None
-        turned = _angle(self.spin_at_confirm - (self.spin_at_contact or 0.0))
+        turned = wrap_angle(self.spin_at_confirm - (self.spin_at_contact or 0.0))
         return "rolled" if abs(turned) > math.radians(30) else "slid"
 
 
@@ -200,5 +200,6 @@ def _spin(pose: FloatArray) -> float:
     return float(math.atan2(x_axis[1], x_axis[0]))
 
 
-def _angle(a: float) -> float:
+def wrap_angle(a: float) -> float:
+    """``a`` [rad] wrapped to [-π, π) (0 for a non-finite angle)."""
     return float((a + math.pi) % (2 * math.pi) - math.pi) if math.isfinite(a) else 0.0

@@ -19,8 +19,9 @@ import numpy as np
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.plant import Plant
 from fingerflow.robots.scene import Scene
+from fingerflow.scenarios.observers import wrap_angle
 from fingerflow.scenarios.spec import Scenario
-from fingerflow.scenarios.task import Draw, Placement, task_for
+from fingerflow.scenarios.task import Draw, Placement, object_in_world, task_for
 
 from fingerflow._checks import FloatArray
 from fingerflow.flow import Region, semi_tangent_flow
@@ -48,11 +49,6 @@ def _hand_pose(robot: PinocchioRobot, q_active: FloatArray) -> FloatArray:
     q = robot.spec.home()
     q[: len(q_active)] = q_active
     return robot.frame_pose(q, "hand")
-
-
-def _object_in_world(hand: FloatArray, x_hand: FloatArray) -> FloatArray:
-    out: FloatArray = hand[:3, :3] @ x_hand + hand[:3, 3]
-    return out
 
 
 _REACH: dict[str, tuple[FloatArray, float]] = {}
@@ -102,7 +98,7 @@ def start_region_test(scenario: Scenario) -> Callable[[FloatArray], bool]:
         if region == "cone":
             return in_cone
         alpha = math.atan2(float(x[1]), float(x[0]))
-        return not in_cone and abs(_angle(alpha - thumbs[0])) <= sector
+        return not in_cone and abs(wrap_angle(alpha - thumbs[0])) <= sector
 
     return inside
 
@@ -131,7 +127,8 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
             misses += 1
             continue
         attempt += 1
-        placed = task.place(Draw(scenario, trial, rng, hand, _object_in_world(hand, x_hand), scenario.bottle))
+        centre = object_in_world(hand, x_hand)
+        placed = task.place(Draw(scenario, trial, rng, hand, centre, scenario.bottle, attractor))
         if isinstance(placed, str):
             rejected[placed] += 1
             continue
@@ -202,7 +199,3 @@ def hand_start_x(setup: Setup, robot: PinocchioRobot, scenario: Scenario) -> Flo
     assert setup.scene.bottle is not None
     out: FloatArray = hand[:3, :3].T @ (np.asarray(setup.scene.bottle.position) - hand[:3, 3])
     return out
-
-
-def _angle(a: float) -> float:
-    return float((a + math.pi) % (2 * math.pi) - math.pi) if math.isfinite(a) else 0.0

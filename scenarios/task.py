@@ -48,11 +48,17 @@ class Placement:
     side: str | None = None
 
 
+def object_in_world(hand: FloatArray, x_hand: FloatArray) -> FloatArray:
+    """A point ``x_hand`` [m] of the hand frame ``{H}`` at pose ``hand`` (4×4), in the world."""
+    out: FloatArray = hand[:3, :3] @ x_hand + hand[:3, 3]
+    return out
+
+
 @dataclass(frozen=True)
 class Draw:
     """A drawn start for a kind to place the object in: the scenario, the trial, its generator
     (draw from it in a fixed order), the start hand pose (4×4, world), the object's drawn
-    centre [m] (world) and the scenario's object."""
+    centre [m] (world), the scenario's object and the attractor ``x*`` [m] in ``{H}``."""
 
     scenario: Scenario
     trial: int
@@ -60,6 +66,7 @@ class Draw:
     hand: FloatArray
     centre: FloatArray
     bottle: GraspObject
+    attractor: FloatArray
 
 
 @dataclass

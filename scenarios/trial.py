@@ -63,6 +63,8 @@ class Trial:
         self.carrier.reset(setup.q_arm, scenario.robot.home_fingers)
         self.task = task_for(scenario.kind)
         self._bottle = plant.model.body("bottle").id
+        # whose contacts τ_ext counts (None: every contact outside the robot)
+        self._torque_body = "bottle" if scenario.torque_source == "object" else None
         plant.push(setup.bottle_velocity)  # from rest
         self.tracker = Tracker(
             scenario.tracker, trial_rng(scenario, trial + 1_000_003), occluded=lambda: not plant.sees("bottle")
@@ -93,8 +95,7 @@ class Trial:
             x = hand[:3, :3].T @ (seen[:3, 3] - hand[:3, 3])
             out = self._control(t, hand, x, hand[:3, :3].T @ seen[:3, :3], q_fingers, estimate.velocity)
             self._fingers = np.asarray(out.finger_targets)
-        torque_body = "bottle" if self.scenario.torque_source == "object" else None
-        torques = plant.finger_torques(torque_body)
+        torques = plant.finger_torques(self._torque_body)
         phase = carrier.command(t, None if out is None else out.hand_twist, x, self._fingers, torques)
         touch = plant.hand_touch(self._bottle) if phase is Phase.APPROACH else None
         closing = out.closing if out is not None else 0.0

@@ -7,7 +7,7 @@ from dataclasses import replace
 from typing import Any, ClassVar
 
 import numpy as np
-from fingerflow.scenarios.task import Draw, Episode, Placement, Task, register
+from fingerflow.scenarios.task import Draw, Episode, Placement, Task, object_in_world, register
 
 from fingerflow._checks import FloatArray
 
@@ -26,8 +26,7 @@ class Handover(Task):
     def place(self, draw: Draw) -> Placement | str:
         scenario, rng, hand, centre, bottle = draw.scenario, draw.rng, draw.hand, draw.centre, draw.bottle
         setup = scenario.setup
-        attractor = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
-        goal = hand[:3, :3] @ (attractor + np.array([0.0, 0.0, 0.08])) + hand[:3, 3]
+        goal = object_in_world(hand, draw.attractor + np.array([0.0, 0.0, 0.08]))
         speed = 0.15 if setup["mode"] == "cooperative" else setup["evasion_speed"]
         path: list[tuple[float, FloatArray]] = []
         t, here = 0.0, centre.copy()

@@ -36,8 +36,7 @@ class Tabletop(Task):
         table = Table(position=(float(cx), float(cy)), height=height)
         x_hand = hand[:3, :3].T @ (centre - hand[:3, 3])
         low, high = setup["start_distance"]
-        attractor = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
-        if not low <= float(np.linalg.norm(x_hand - attractor)) <= high:
+        if not low <= float(np.linalg.norm(x_hand - draw.attractor)) <= high:
             return (
                 "hand-object distance outside setup.start_distance (object placed by setup.table_centre and "
                 "setup.grid_span)"
