@@ -1,7 +1,10 @@
 """Grasp confirmation (Sec. 6, Table D.10): a power grasp counts as established when at least
 ``n_c`` finger joints feel an external torque ``|τ_ext| ≥ τ_min`` for more than ``hold_time``
 without a break. The paper confirms from estimated tendon torques; the plant gives ``Jᵀ f``
-of the contacts (:meth:`fingerflow.robots.plant.Plant.finger_torques`)."""
+of the contacts (:meth:`fingerflow.robots.plant.Plant.finger_torques`). A break no longer than
+``break_time`` does not restart the timer (ours; the paper's ``0``: any break does): contact
+torques sampled every millisecond flicker below ``τ_min`` for a tick or a few while the
+fingers settle on the object, which a torque estimate filtered like a real robot's would not."""
 
 from __future__ import annotations
 
@@ -13,14 +16,18 @@ from fingerflow._checks import FloatArray
 class GraspConfirmation:
     """Feed it ``update(t, τ_ext)`` every tick; it says when the grasp is confirmed."""
 
-    def __init__(self, torque_min: float = 0.1, joints_min: int = 6, hold_time: float = 1.0) -> None:
-        if not torque_min > 0 or joints_min < 1 or not hold_time >= 0:
+    def __init__(
+        self, torque_min: float = 0.1, joints_min: int = 6, hold_time: float = 1.0, break_time: float = 0.0
+    ) -> None:
+        if not torque_min > 0 or joints_min < 1 or not hold_time >= 0 or not break_time >= 0:
             raise ValueError(
-                f"grasp confirmation needs torque_min > 0, joints_min >= 1, hold_time >= 0; got "
-                f"{torque_min}, {joints_min}, {hold_time}"
+                f"grasp confirmation needs torque_min > 0, joints_min >= 1, hold_time >= 0, break_time >= 0; got "
+                f"{torque_min}, {joints_min}, {hold_time}, {break_time}"
             )
         self.torque_min, self.joints_min, self.hold_time = torque_min, joints_min, hold_time
+        self.break_time = break_time
         self.since: float | None = None  # when the condition last started to hold [s]
+        self._held_at = 0.0  # when it last held [s]
         self.engaged = 0  # joints above threshold at the last update
 
     def reset(self) -> None:
@@ -31,8 +38,10 @@ class GraspConfirmation:
         tau = np.asarray(torques, dtype=np.float64)
         self.engaged = int(np.count_nonzero(np.abs(np.nan_to_num(tau)) >= self.torque_min))
         if self.engaged < self.joints_min:
-            self.since = None
+            if self.since is not None and t - self._held_at > self.break_time:
+                self.since = None
             return False
         if self.since is None:
             self.since = t
+        self._held_at = t
         return t - self.since > self.hold_time

@@ -9,7 +9,10 @@ joint gets exactly zero. With ``J = [J_v; J_ω]`` the Jacobian of ``{H}`` in its
    the limits allow it, else the largest ``s ∈ [0, 1]`` they allow (``w_s s`` in the cost):
    the hand then moves slower but keeps the flow's direction, which is what keeps the object
    off the hull;
-2. orientation, in what the translation leaves free: ``w_r |J_ω q̇ - ω|²``;
+2. orientation, in what the translation leaves free: ``w_r |W (J_ω q̇ - ω)|²``, with
+   ``W = I`` or, given a free axis ``a`` (a cylinder's axis, about which its spin does not
+   matter), ``W = I - (1 - √w_a) a aᵀ``: with ``w_a = 0`` 5 joints have the 3 + 2 they need
+   (the spin about ``a`` then follows from them), with ``w_a > 0`` the spin costs ``w_a w_r``;
 3. posture, below both: ``w_p |q̇ - K_p (q_pref - q)|²``, plus damping ``λ |q̇|²``;
 
 subject to the joint limits over one control period, ``q_min + m ≤ q + q̇ dt ≤ q_max - m``
@@ -242,6 +245,7 @@ class DifferentialIK(ArmIK):
         rate = p.posture_weight * p.posture_gain
         self._two_rate, self._two_pull = 2.0 * rate, 2.0 * rate * self.posture
         self._two_wr = 2.0 * p.orientation_weight
+        self._spin_cut = 1.0 - math.sqrt(p.free_axis_weight)
         self._rate = self.rate_hz
         self._lower = np.zeros(n + 1)  # s ∈ [0, 1]
         self._upper = np.ones(n + 1)
@@ -254,7 +258,9 @@ class DifferentialIK(ArmIK):
     def n(self) -> int:
         return self.arm.n
 
-    def solve(self, q: FloatArray, twist: FloatArray, point: FloatArray | None = None) -> IKResult:
+    def solve(
+        self, q: FloatArray, twist: FloatArray, point: FloatArray | None = None, free_axis: FloatArray | None = None
+    ) -> IKResult:
         """``q̇`` for the active joints at their measured values ``q`` (n,) [rad] and the body
         twist ``[v; ω]`` (6,) of the frame [m/s, rad/s]. Never raises.
 
@@ -263,6 +269,9 @@ class DifferentialIK(ArmIK):
         Jacobian ``J_v - [x]× J_ω``. Then the object moves relative to the hand exactly as the
         twist says even when the arm cannot give the rotation (5 joints): with Finger Flow's
         ``v = -f - ω × x`` (``compensate_rotation``) that is ``ẋ = f`` whatever ``ω`` turns out.
+
+        With ``free_axis`` (a direction in the frame's axes, e.g. ``StepResult.free_axis``) the
+        orientation cost leaves the rotation about it free (module docstring).
         """
         n = self.n
         try:
@@ -270,6 +279,8 @@ class DifferentialIK(ArmIK):
             twist = as_array("twist", twist, (6,))
             if point is not None:
                 point = as_array("point", point, (3,))
+            if free_axis is not None:
+                free_axis = as_array("free_axis", free_axis, (3,))
         except ValueError:
             self.counts["bad_input"] += 1
             return IKResult(np.zeros(n), "bad_input", float("nan"), np.zeros((6, n)), np.zeros(6))
@@ -295,8 +306,15 @@ class DifferentialIK(ArmIK):
         # the QP ½ xᵀ P x + cᵀ x in x = [q̇; s]: P, c are twice the cost q̇ᵀ H q̇ + 2 gᵀ q̇ of
         # orientation, posture and damping, minus w_s s; J_v q̇ - s v = 0; the box
         hess, grad, rows, lower_s, upper_s = self._hess, self._grad, self._rows, self._lower, self._upper
+        w = twist[3:]
+        if free_axis is not None:  # |W e|² with W = I - (1 - √w_a) a aᵀ: J_ω and ω through W
+            size = math.hypot(*free_axis.tolist())
+            if size > 0.0 and math.isfinite(size):
+                a = free_axis / size
+                j_w = j_w - self._spin_cut * np.outer(a, a @ j_w)
+                w = w - self._spin_cut * float(a @ w) * a
         hess[:n, :n] = self._two_wr * (j_w.T @ j_w) + self._reg2
-        grad[:n] = self._two_rate * q - (self._two_wr * (j_w.T @ twist[3:]) + self._two_pull)
+        grad[:n] = self._two_rate * q - (self._two_wr * (j_w.T @ w) + self._two_pull)
         rows[:, :n] = j_v
         rows[:, n] = -v
         lower, upper = lower_s[:n], upper_s[:n]

@@ -31,6 +31,7 @@ class IKParams:
     # no defaults here: the one source of every default is controllers/ik.yaml (IKParams.default())
     solver: str
     orientation_weight: float
+    free_axis_weight: float
     posture_weight: float
     posture_gain: float
     damping: float
@@ -77,6 +78,7 @@ class IKParams:
 # (minimum, exclusive, maximum) of each number of IKParams
 _IK_BOUNDS: dict[str, tuple[float, bool, float | None]] = {
     "orientation_weight": (0.0, False, None),
+    "free_axis_weight": (0.0, False, 1.0),
     "posture_weight": (0.0, False, None),
     "posture_gain": (0.0, False, None),
     "damping": (0.0, True, None),
@@ -95,6 +97,7 @@ class SequenceParams:
         torque_min: ``τ_min`` [N m], the external torque a finger joint must feel.
         joints_min: ``n_c``, how many finger joints must feel it.
         hold_time: how long [s] the condition must hold without a break (paper: 1 s).
+        break_time: the longest break [s] that does not restart it (ours; paper: 0).
         pour_posture: ``q_{a,p}`` [rad], active arm joints; place_posture: ``q_{a,e}`` [rad].
         posture_gain: ``A_c`` diagonal [1/s] (Eq. (D.1)).
         blend_time: duration [s] of the blend ``k(τ) = ½[1 + tanh(5(τ - 1))]``, τ in [0, 2].
@@ -104,6 +107,7 @@ class SequenceParams:
     torque_min: float
     joints_min: int
     hold_time: float
+    break_time: float
     pour_posture: FloatArray
     place_posture: FloatArray
     posture_gain: FloatArray
@@ -138,9 +142,10 @@ class SequenceParams:
         pour = np.deg2rad(f.vector("pour_posture_deg", n_arm))
         place = np.deg2rad(f.vector("place_posture_deg", n_arm))
         gain = f.vector("posture_gain", n_arm)
+        fields = {name: f.raw(name) for name in _SEQUENCE_BOUNDS}  # a missing one is named by f
         try:
             params = SequenceParams(
-                **{name: f.raw(name) for name in _SEQUENCE_BOUNDS},
+                **fields,
                 pour_posture=pour,
                 place_posture=place,
                 posture_gain=gain,
@@ -169,6 +174,7 @@ _SEQUENCE_BOUNDS: dict[str, tuple[float, bool]] = {
     "torque_min": (0.0, True),
     "joints_min": (1.0, False),
     "hold_time": (0.0, False),
+    "break_time": (0.0, False),
     "blend_time": (0.0, True),
     "pour_time": (0.0, False),
     "place_time": (0.0, False),

@@ -68,7 +68,7 @@ class GraspSequence:
         p = self.params
         if self.motion is None:
             self.motion = PostureMotion(p.pour_posture, p.place_posture, p.posture_gain, p.blend_time)
-        self.confirmation = GraspConfirmation(p.torque_min, p.joints_min, p.hold_time)
+        self.confirmation = GraspConfirmation(p.torque_min, p.joints_min, p.hold_time, p.break_time)
         self._since = 0.0
         self._grip: FloatArray | None = None  # finger targets held after confirmation
         self.log.append((0.0, Phase.APPROACH.value))

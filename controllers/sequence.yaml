@@ -3,6 +3,7 @@
 # must feel the grasp) is in each robot's folder: robots/<name>/sequence.yaml.
 torque_min: 0.1                            # τ_min [N m]
 hold_time: 1.0                             # [s] above threshold without a break (Sec. 6)
+break_time: 0.0                            # [s] a break this short does not restart it (ours; paper: 0)
 blend_time: 2.0                            # k(τ) over 2 s (App. D.2)
 pour_time: 4.0                             # [s] in the pouring posture before placing (ours)
 place_time: 4.0                            # [s] toward the placing posture before reopening (ours)

@@ -59,6 +59,10 @@ class StepResult:
         region: which law applied (:class:`~fingerflow.flow.Region`).
         gamma: ``Γ`` at the object. eta: ``η``. angle: ``γ`` [rad]. closing: ``ε``.
         saturated: whether the twist was scaled down (as a whole) to the speed bounds.
+        free_axis: with ``object_symmetry: axis``, the object's axis ``ᴴR_O e_3`` (3,) in
+            ``{H}``: a rotation of the hand about it is the cylinder's spin, which the
+            regulator leaves free, so an arm need not give the twist's ``ω`` along it; else
+            ``None``.
     """
 
     hand_twist: FloatArray
@@ -70,6 +74,7 @@ class StepResult:
     angle: float
     closing: float
     saturated: bool
+    free_axis: FloatArray | None = None
 
 
 class FingerFlow:
@@ -184,6 +189,7 @@ class FingerFlow:
             angle=angle,
             closing=epsilon,
             saturated=saturated,
+            free_axis=_frozen(rotation[:, 2].copy()) if p.object_symmetry == "axis" else None,
         )
 
     def angular_velocity(self, object_rotation: FloatArray) -> tuple[float, float, float]:

@@ -42,11 +42,19 @@ class Carrier(Protocol):
         """Finger joint encoders [rad]."""
 
     def command(
-        self, t: float, twist: FloatArray | None, point: FloatArray, fingers: FloatArray, torques: FloatArray
+        self,
+        t: float,
+        twist: FloatArray | None,
+        point: FloatArray,
+        fingers: FloatArray,
+        torques: FloatArray,
+        free_axis: FloatArray | None = None,
     ) -> Phase:
         """Run the grasp sequence at ``t`` [s] on the controller's hand ``twist`` (``None``: hold
         still) for the object point ``point`` [m] in ``{H}``, finger targets [rad] and the
-        finger torques ``τ_ext`` [N m], and set the plant's references; returns the phase."""
+        finger torques ``τ_ext`` [N m], and set the plant's references; returns the phase.
+        ``free_axis``: the direction in ``{H}`` about which the twist's rotation is free
+        (``StepResult.free_axis``), for a carrier that cannot give every twist."""
 
     def step(self, steps: int) -> None:
         """Advance the plant by ``steps`` timesteps under the last command."""
@@ -79,10 +87,18 @@ class ArmCarrier:
         return self.plant.q_fingers()
 
     def command(
-        self, t: float, twist: FloatArray | None, point: FloatArray, fingers: FloatArray, torques: FloatArray
+        self,
+        t: float,
+        twist: FloatArray | None,
+        point: FloatArray,
+        fingers: FloatArray,
+        torques: FloatArray,
+        free_axis: FloatArray | None = None,
     ) -> Phase:
         q_active = self._q[: self._n_active]
-        velocity = np.zeros(self._n_active) if twist is None else self.ik.solve(q_active, twist, point=point).velocity
+        velocity = (
+            np.zeros(self._n_active) if twist is None else self.ik.solve(q_active, twist, point, free_axis).velocity
+        )
         out = self.sequence.update(t, q_active, torques, velocity, fingers)
         self._motion, self._fingers = out.motion, out.finger_targets
         return out.phase
@@ -117,7 +133,13 @@ class FloatingCarrier:
         return self.plant.q_fingers()
 
     def command(
-        self, t: float, twist: FloatArray | None, point: FloatArray, fingers: FloatArray, torques: FloatArray
+        self,
+        t: float,
+        twist: FloatArray | None,
+        point: FloatArray,
+        fingers: FloatArray,
+        torques: FloatArray,
+        free_axis: FloatArray | None = None,
     ) -> Phase:
         motion = np.zeros(6) if twist is None else np.asarray(twist, dtype=np.float64)
         out = self.sequence.update(t, self.plant.frame_pose("hand"), torques, motion, fingers)

@@ -96,7 +96,8 @@ class Trial:
             out = self._control(t, hand, x, hand[:3, :3].T @ seen[:3, :3], q_fingers, estimate.velocity)
             self._fingers = np.asarray(out.finger_targets)
         torques = plant.finger_torques(self._torque_body)
-        phase = carrier.command(t, None if out is None else out.hand_twist, x, self._fingers, torques)
+        twist, free = (None, None) if out is None else (out.hand_twist, out.free_axis)
+        phase = carrier.command(t, twist, x, self._fingers, torques, free)
         touch = plant.hand_touch(self._bottle) if phase is Phase.APPROACH else None
         closing = out.closing if out is not None else 0.0
         return Tick(t, truth, speed, hand, q_fingers, x_true, x, out is not None, out, torques, phase, closing, touch)

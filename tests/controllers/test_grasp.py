@@ -29,3 +29,23 @@ def test_a_break_restarts_the_timer() -> None:
 def test_bad_thresholds_are_named() -> None:
     with pytest.raises(ValueError, match="torque_min > 0"):
         GraspConfirmation(torque_min=0.0)
+
+
+def test_a_break_no_longer_than_break_time_keeps_the_timer() -> None:
+    """With break_time 0.1 s a 50 ms dip keeps the hold running and a 150 ms one restarts
+    it; with the paper's 0 any dip does."""
+    held, dropped = np.full(20, 0.5), np.zeros(20)
+
+    def run(confirm: GraspConfirmation, dip: float) -> float | None:
+        t = 0.0
+        while t < 3.0:
+            if confirm.update(t, dropped if 0.5 <= t < 0.5 + dip else held):
+                return t
+            t = round(t + 0.001, 6)
+        return None
+
+    assert run(GraspConfirmation(break_time=0.1), 0.05) == pytest.approx(1.001)
+    assert run(GraspConfirmation(break_time=0.1), 0.15) == pytest.approx(0.65 + 1.001)
+    assert run(GraspConfirmation(), 0.05) == pytest.approx(0.55 + 1.001)
+    with pytest.raises(ValueError, match="break_time >= 0"):
+        GraspConfirmation(break_time=-1.0)

@@ -203,3 +203,35 @@ def test_the_limits_hold_over_the_control_period_the_caller_runs_at(neodavid_rob
     assert np.abs(slow.solve(q, twist).velocity).max() <= np.abs(fast.solve(q, twist).velocity).max() + 1e-12
     with pytest.raises(ValueError, match="rate_hz must be a finite rate > 0"):
         DifferentialIK(neodavid_robot, rate_hz=0.0)
+
+
+def test_a_free_axis_gives_the_five_joints_the_turn_of_the_axis(
+    neodavid_robot: PinocchioRobot, rng: np.random.Generator
+) -> None:
+    """With the object's axis free, the 5 joints have the 3 + 2 the task needs: the hand point
+    at x moves exactly and the turn of the axis (ω without its part along the axis) is
+    tracked exactly; without it the IK shares those 2 joints with the spin it cannot give
+    (the posture task, which would pull on them too, is off here)."""
+    ik = DifferentialIK(neodavid_robot, dataclasses.replace(IKParams.default(), posture_weight=0.0))
+    span = ik.arm.upper - ik.arm.lower
+    turned = spun = 0
+    for _ in range(200):
+        q = rng.uniform(ik.arm.lower + 0.2 * span, ik.arm.upper - 0.2 * span)
+        twist, x = rng.normal(size=6) * 0.02, rng.uniform(-0.1, 0.1, 3)
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        free, full = ik.solve(q, twist, x, free_axis=axis * 3.0), ik.solve(q, twist, x)
+        if free.mode != "exact" or full.mode != "exact":
+            continue
+        jac = ik.arm.jacobian(q)
+        project = np.eye(3) - np.outer(axis, axis)
+        for res in (free, full):  # the point's motion is exact either way
+            achieved = jac[:3] @ res.velocity + np.cross(jac[3:] @ res.velocity, x)
+            assert np.allclose(achieved, twist[:3] + np.cross(twist[3:], x), atol=1e-9)
+        error = project @ (jac[3:] @ free.velocity - twist[3:])
+        turned += int(np.linalg.norm(error) < 1e-3 * np.linalg.norm(twist[3:]))
+        spun += int(np.linalg.norm(project @ (jac[3:] @ full.velocity - twist[3:])) < 1e-3 * np.linalg.norm(twist[3:]))
+    assert turned > 150 and spun < 20, (turned, spun)
+    assert ik.solve(ik.arm.home, np.zeros(6), free_axis=np.array([1.0, np.inf, 0.0])).mode == "bad_input"
+    zero = ik.solve(ik.arm.home, np.ones(6) * 0.01, free_axis=np.zeros(3))  # no direction: nothing is free
+    assert np.allclose(zero.velocity, ik.solve(ik.arm.home, np.ones(6) * 0.01).velocity)

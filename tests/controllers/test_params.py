@@ -26,6 +26,7 @@ def test_bad_fields_are_named() -> None:
         "torque_min": 0.1,
         "joints_min": 6.5,
         "hold_time": 1,
+        "break_time": 0,
         "pour_posture_deg": [0] * 5,
         "place_posture_deg": [0] * 5,
         "posture_gain": [1] * 5,
