@@ -36,6 +36,31 @@ def cmd_closing(args: argparse.Namespace) -> dict[str, Any]:
     return closing_command(ff, args, "fingerflow robot closing", lambda half: FingerClearance(spec, radius, half))
 
 
+def cmd_reach(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.robots.grasp_reach import grasp_posture
+    from fingerflow.robots.pinocchio_model import PinocchioRobot
+
+    spec = load_spec(args.name)
+    params = FingerFlow.from_yaml(args.params).params if args.params else spec.finger_flow
+    robot = PinocchioRobot(spec)
+    n = len(spec.arm_active)
+    lim = robot.limits()
+    starts = [spec.home()[:n], *np.random.default_rng(0).uniform(lim.lower[:n], lim.upper[:n], (args.starts, n))]
+    centre = np.asarray(args.centre, dtype=float)
+    x_star = np.array([0.0, 0.0, params.flow.attractor_height])
+    found = grasp_posture(robot, centre, np.array([0.0, 0.0, 1.0]), x_star, params.desired_rotation, starts)
+    figures: dict[str, Any] = {"robot": spec.name, "centre_m": centre.tolist(), "reached": found is not None}
+    if found is not None:
+        figures.update(
+            {
+                "posture_rad": dict(zip(spec.arm_active, np.round(found.q, 4).tolist(), strict=True)),
+                "limit_margin_rad": round(found.margin, 4),
+                "conditioning": round(found.conditioning, 4),
+            }
+        )
+    return figures
+
+
 def cmd_bench(args: argparse.Namespace) -> dict[str, Any]:
     from fingerflow.robots.bench import bench_robot
 
@@ -73,6 +98,17 @@ def register(sub: Any, bench: Any) -> None:
     )
     p.add_argument("name", help="robot name or path of a robot.yaml")
     closing_arguments(p)
+    p = add_command(
+        group,
+        "reach",
+        "can the arm hold an upright cylinder at CENTRE at the grasp pose (x*, R_d's axis), within its limits?",
+        cmd_reach,
+    )
+    p.add_argument("name", help="robot name or path of a robot.yaml")
+    p.add_argument(
+        "--centre", type=float, nargs=3, required=True, metavar=("X", "Y", "Z"), help="object centre [m], world"
+    )
+    p.add_argument("--starts", type=cli.count, default=8, help="random starts of the solver besides home")
     p = add_command(group, "bench", "mj_step with table and bottle; Pinocchio FK + Jacobian", cmd_bench, params=False)
     p.add_argument("name", help="robot name or path of a robot.yaml")
     p.add_argument("--steps", type=cli.count, default=2000)

@@ -115,9 +115,18 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
     attractor = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
     rejected: Counter[str] = Counter()
     misses = attempt = 0  # draws outside the start region; tries
+    fixed = task.object_centre(scenario)
+    side_drawn = None
+    if fixed is not None:  # one side per trial: redrawn starts must not favour the easier side
+        _check_grasp_reach(robot, scenario, fixed)
+        side_drawn = _draw_side(scenario, rng)
+        if side_drawn == "dorsal" and scenario.setup.get("start_region") == "cone":
+            raise ValueError(
+                f"scenario {scenario.name!r}: setup.start_region 'cone' (D_0) lies above the palm: "
+                "set setup.side: palmar"
+            )
     while attempt < tries and misses < 100 * tries:
-        q, side = _draw_posture(robot, scenario, rng)
-        hand = _hand_pose(robot, q)
+        q, side = _draw_posture(robot, scenario, rng, side_drawn)
         direction = rng.normal(size=3)
         direction /= np.linalg.norm(direction)
         if (direction[2] > 0) != (side == "palmar"):
@@ -127,7 +136,14 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
             misses += 1
             continue
         attempt += 1
-        centre = object_in_world(hand, x_hand)
+        if fixed is not None:  # the object stands at one place: the posture nearest q that starts the hand there
+            placing = _posture_placing(robot, fixed, x_hand, q)
+            if placing is None:
+                rejected["the arm cannot start the hand there (setup.object_centre, setup.start_distance)"] += 1
+                continue
+            q = placing
+        hand = _hand_pose(robot, q)
+        centre = fixed if fixed is not None else object_in_world(hand, x_hand)
         placed = task.place(Draw(scenario, trial, rng, hand, centre, scenario.bottle, attractor))
         if isinstance(placed, str):
             rejected[placed] += 1
@@ -147,9 +163,28 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
     )
 
 
-def _draw_posture(robot: PinocchioRobot, scenario: Scenario, rng: np.random.Generator) -> tuple[FloatArray, str]:
-    """The arm's start (its active joints, [rad]) around home, and the side facing the object.
-    The robot's own active joints are drawn; unlocked ones start at their locked values, so a
+# A start posture draws each drawn joint around home within this share of its half range
+# (where the object stands at one place, the posture nearest it that starts the hand around
+# the object, START_MARGIN inside the limits, so that no start begins on a limit).
+POSTURE_SPREAD = 0.3
+AROUND_OBJECT_SPREAD = 0.6
+START_MARGIN = 0.05  # [rad]
+
+
+def _draw_side(scenario: Scenario, rng: np.random.Generator) -> str:
+    """The start side of ``setup.side``, drawn evenly for ``both``."""
+    side = str(scenario.setup.get("side", "both"))
+    if side == "both":
+        side = "palmar" if rng.random() < 0.5 else "dorsal"
+    return side
+
+
+def _draw_posture(
+    robot: PinocchioRobot, scenario: Scenario, rng: np.random.Generator, side: str | None = None
+) -> tuple[FloatArray, str]:
+    """The arm's start (its active joints, [rad]) around home, and the side facing the object
+    (drawn unless given); clipped into the limits unless the object stands at one place. The
+    robot's own active joints are drawn; unlocked ones start at their locked values, so a
     7-joint arm starts from the same hand poses as the 5-joint one."""
     spec = robot.spec
     lim = robot.limits()
@@ -157,11 +192,55 @@ def _draw_posture(robot: PinocchioRobot, scenario: Scenario, rng: np.random.Gene
     lo, hi = lim.lower[:n], lim.upper[:n]
     q = spec.home()[:n].copy()
     drawn = n - len(spec.unlocked)
-    q[:drawn] = np.clip(q[:drawn] + rng.uniform(-0.5, 0.5, drawn) * 0.6 * (hi - lo)[:drawn] / 2, lo[:drawn], hi[:drawn])
-    side = scenario.setup.get("side", "both")
-    if side == "both":
-        side = "palmar" if rng.random() < 0.5 else "dorsal"
+    fixed = task_for(scenario.kind).object_centre(scenario) is not None
+    spread = AROUND_OBJECT_SPREAD if fixed else POSTURE_SPREAD
+    q[:drawn] = q[:drawn] + rng.uniform(-0.5, 0.5, drawn) * (2 * spread) * (hi - lo)[:drawn] / 2
+    if side is None:
+        side = _draw_side(scenario, rng)
+    if fixed:  # the start's posture is solved from it, within the limits (_posture_placing)
+        return q, side
+    q[:drawn] = np.clip(q[:drawn], lo[:drawn], hi[:drawn])
     return q, side
+
+
+_GRASP_CHECKED: set[tuple[str, str]] = set()
+
+
+def _posture_placing(
+    robot: PinocchioRobot, centre: FloatArray, x_hand: FloatArray, near: FloatArray
+) -> FloatArray | None:
+    """The active joints nearest ``near``, ``START_MARGIN`` inside the limits, that put the
+    object's centre ``centre`` (world) at ``x_hand`` in the start hand frame; ``None`` if none."""
+    from fingerflow.robots.grasp_reach import posture_placing_object
+
+    drawn = len(robot.spec.arm_active) - len(robot.spec.unlocked)  # unlocked joints start locked
+    lim = robot.limits()
+    lower, upper = lim.lower[:drawn] + START_MARGIN, lim.upper[:drawn] - START_MARGIN
+    return posture_placing_object(robot, centre, x_hand, near, lower, upper)
+
+
+def _check_grasp_reach(robot: PinocchioRobot, scenario: Scenario, centre: FloatArray) -> None:
+    """Raise ``ValueError`` naming ``setup.object_centre`` unless the arm can hold the upright
+    object there at the grasp pose (``x*``, ``ᴴR_d``'s axis) within its limits (checked once
+    per scenario and process)."""
+    from fingerflow.robots.grasp_reach import grasp_posture
+
+    key = (scenario.name, repr((centre.tolist(), scenario.controller.finger_flow.desired_rotation.tolist())))
+    if key in _GRASP_CHECKED:
+        return
+    params = scenario.controller.finger_flow
+    n = len(robot.spec.arm_active)
+    lim = robot.limits()
+    starts = [robot.spec.home()[:n], *np.random.default_rng(0).uniform(lim.lower[:n], lim.upper[:n], (6, n))]
+    attractor = np.array([0.0, 0.0, params.flow.attractor_height])
+    found = grasp_posture(robot, centre, np.array([0.0, 0.0, 1.0]), attractor, params.desired_rotation, starts)
+    if found is None:
+        raise ValueError(
+            f"scenario {scenario.name!r}: setup.object_centre {centre.tolist()}: the arm cannot hold the upright "
+            "object there at the grasp pose (x*, the axis of controller.finger_flow.desired_rotation) within its "
+            "joint limits"
+        )
+    _GRASP_CHECKED.add(key)
 
 
 def _unreachable(

@@ -6,7 +6,8 @@ The trial's loop (``scenarios/trial.py``) is one for every kind; a kind only
 * declares its ``setup`` fields and defaults (``setup_defaults``, ``choices`` for the text
   ones) and its object's defaults (``object_defaults``);
 * places the object for a drawn start (:meth:`Task.place`): the table, the bottle, its
-  initial velocity and the kind's scripted disturbances, or why the draw fails;
+  initial velocity and the kind's scripted disturbances, or why the draw fails; a kind whose
+  object stands at one place (:meth:`Task.object_centre`) has the hand drawn around it;
 * disturbs the scene every control tick (:meth:`Task.disturb`: pushes, the human's hand);
 * says whether the object was knocked over (:meth:`Task.knocked_over`).
 
@@ -96,6 +97,11 @@ class Task:
         """The object's placement for a drawn start, or the reason this draw fails (naming the
         fields that decide it)."""
         raise NotImplementedError
+
+    def object_centre(self, scenario: Scenario) -> FloatArray | None:
+        """Where the object stands at every start [m] (world), the hand drawn around it; ``None``
+        (the default): the object is drawn around the hand's start."""
+        return None
 
     def disturb(self, episode: Episode, t: float, speed: float, confirmed: float | None) -> None:
         """Change the scene at ``t`` [s], the object at ``speed`` [m/s], the grasp confirmed at

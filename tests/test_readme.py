@@ -21,5 +21,6 @@ def test_the_embedding_loop_grasps_without_mujoco() -> None:
     namespace: dict[str, object] = {}
     exec(compile(_block_after("### A whole loop in your stack"), "README.md", "exec"), namespace)
     x, ff, out = namespace["x"], namespace["ff"], namespace["out"]
-    assert np.linalg.norm(np.asarray(x) - ff.attractor) < 1e-3  # type: ignore[attr-defined]
-    assert out.closing > 0.99  # type: ignore[attr-defined]
+    # the shipped rules' closing hull holds the object within 1 cm of x* (as `fingerflow reach`)
+    assert np.linalg.norm(np.asarray(x) - ff.attractor) < 1e-2  # type: ignore[attr-defined]
+    assert out.closing > 0.9  # type: ignore[attr-defined]

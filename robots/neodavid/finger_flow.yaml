@@ -11,23 +11,34 @@ power_grasp:
   middle: [0.0, 1.0, 1.0, 0.8]
   ring:   [0.0, 1.0, 1.0, 0.8]
   little: [0.0, 1.2, 0.8, 0.6]
-# Q_f of Eq. (33) is still Table D.9's diag(80, 1, 260), which breaks the paper's own rule on
-# this hand (`fingerflow robot check neodavid`: the closing hull reaches the object's centre
-# before it is caged from 53 of 100 sweep starts). For the 20 cm roly-poly held at the grasp
-# pose below, with the hull inflated by r_o and the capsule object, the rule with this hand's
-# real fingers (`fingerflow robot closing neodavid --params FILE --object-height 0.2 --starts 30
-# --choose`) picks diag(2560, 2560, 1040); on the floating hand it holds 98 of 100 against 65
-# (docs/results.md). It becomes the default once the studies of docs/results.md are
-# re-measured with it (select it in a scenario: controller.finger_flow.finger_gain).
-# ᴴR_d of Eq. (20) is still Table D.9's R_x(π/2) (the object's axis along -x2), which puts the
-# 20 cm bottle of the simulation study into this model's thumb at every stage of the closing
-# (`fingerflow cage --params robots/neodavid/finger_flow.yaml --object-height 0.2 --choose`:
-# clearance 0.009 < 1; a 30 cm bottle 0.0001). The grasp pose's rule (fingerflow/cage.py: the
-# object held at x* fits the cage while the fingers close) picks R_z(40°) R_x(π/2), clearance
-# 2.39 for both. On the same 100 roly-poly starts: floating hand 25 -> 56 grasped (McNemar
-# p = 9e-6), the arm 15 -> 19 (p = 0.52) (docs/results.md). It becomes the default with Q_f;
-# select it in a scenario with controller.finger_flow.desired_rotation: {axis:
-# [0.8891264907159884, 0.3236155771181846, 0.32361557711818467], angle_deg: 96.7177134641804}.
+# The grasp pose's rule and the closing rule, applied to this hand (docs/results.md, "The
+# floating hand's rules"; the paper's values stay selectable: fingerflow/data/finger_flow.yaml
+# is Table D.9, `--params` its default). Each is chosen by its rule, not fitted to trials:
+# - ᴴR_d of Eq. (20): Table D.9's R_x(π/2) puts the 20 cm roly-poly's end into this model's
+#   thumb at every stage of the closing (`fingerflow cage --params FILE --object-height 0.2
+#   --choose`, FILE = this file with Table D.9's R_d: clearance 0.065 < 1); the rule's spin about
+#   the palm normal R_z(40°) R_x(π/2) clears it (1.25). Floating hand: 25 -> 56 grasped of 100.
+desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846, 0.32361557711818467], angle_deg: 96.7177134641804}
+# - Q_f of Eq. (33): the rule of Sec. 5 ("the object enters the hand cage before the fingers
+#   close") with this hand's real fingers (`fingerflow robot closing neodavid --params FILE
+#   --object-height 0.2 --starts 30 --choose`, FILE with Table D.9's Q_f) picks
+#   diag(2560, 2560, 1040) over Table D.9's diag(80, 1, 260).
+finger_gain: [2560.0, 2560.0, 1040.0]
+# - x* of Eq. (3): with the hull inflated by r_o (hull.yaml) the extended palm's top lies r_o
+#   above the palm (at -0.005 m), where Table D.9's x*3 = 0.02 m lies for the paper's 5 cm
+#   bottle; x*3 = 0.03 m lies outside the hull in the cage and in the power grasp for objects
+#   of r_o 0.025-0.03 m (Γ 1.27-1.65 and 1.10-1.44; thicker objects set their own: Table 3).
+attractor: [0.0, 0.0, 0.03]
+# - the object's length in the flow (fingerflow/extent.py; the scenario gives the half-length).
+object_extent: capsule
+# - a cylinder's spin about its own axis is free (Assumption 1): the regulator turns only its
+#   axis, and the arm's IK leaves the spin to the 5 joints (controllers/ik.py).
+object_symmetry: axis
+# - K of Eq. (20) (not in the paper): 5 /s instead of the core's 20 /s. With 5 joints every turn
+#   of the axis moves all of them, and at 20 /s the regulator (time constant 2/K = 0.1 s) chases
+#   the roly-poly's rocking; at 5 /s (0.4 s) the hand follows its mean axis while the
+#   translation, first in the IK, keeps its speed (docs/results.md, the arm's ladder).
+stiffness: [5.0, 5.0, 5.0]
 # Where lag or a push puts the object's centre inside the hull, slide along it instead of
 # stopping (the paper's law stops there, Sec. 6.4.3).
 inside: slide

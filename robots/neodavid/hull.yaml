@@ -12,7 +12,8 @@
 # x* = (0, 0, 0.02) m outside the extended palm (top at -0.015 + 0.0225 = 0.0075 m).
 n_finger_joints: 20
 thickness: 0.02        # l_w0 [m], full thickness of a segment
-inflation: 0.5         # share of r_o added per side: 0.5 = Eq. (A.13), 1.0 = Minkowski sum
+inflation: 1.0         # share of r_o added per side: 0.5 = Eq. (A.13); 1.0 = Minkowski sum (ours: at Γ = 1 the
+                       # paper's padding leaves the object overlapping the fingers, docs/results.md)
 joint_min: 0.01        # q_min [rad]
 joint_max: 1.0         # q_max [rad]
 palm:

@@ -10,7 +10,7 @@ frames:
   tips: {thumb: thumb_tip, index: index_tip, middle: middle_tip, ring: ring_tip, little: little_tip}
 joints:
   arm_active: [shoulder_1, shoulder_2, shoulder_3, elbow, forearm]
-  arm_locked: {wrist_1: 0.0, wrist_2: 0.0}   # fixed in the paper (footnote 6) [rad]
+  arm_locked: {wrist_1: 0.0, wrist_2: -0.35}  # fixed in the paper (footnote 6) [rad]; see README (grasp pose)
   fingers:                       # per finger [ab/adduction, metacarpal, proximal, distal]
     thumb:  [thumb_abduction, thumb_mcp, thumb_pip, thumb_dip]
     index:  [index_abduction, index_mcp, index_pip, index_dip]

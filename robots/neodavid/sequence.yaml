@@ -4,3 +4,8 @@ joints_min: 6                              # n_c of its 20 finger joints
 pour_posture_deg: [25, 40, -10, 70, -60]   # q_{a,p}
 place_posture_deg: [25, 40, -10, 70, 40]   # q_{a,e}
 posture_gain: [1, 1, 1, 1, 1]              # A_c = I_5 [1/s]
+# A break in the torque condition this short does not restart the confirmation timer (ours; the
+# paper's 0): MuJoCo's contact torques, sampled every millisecond, flicker below τ_min for a few
+# ticks while the fingers settle and as the tracker's noise moves ε; on the same 12 roly-poly
+# starts (seed 0) 0.1 s confirmed 7 grasps, 0 s none (docs/results.md).
+break_time: 0.1                            # [s]

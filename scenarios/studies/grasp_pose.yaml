@@ -23,19 +23,29 @@ trials: 100
 overrides:
   tracker: {perfect: true}
   robot: {name: neodavid, mount: floating}
+  controller:  # Table D.9's values where the shipped file has the rules' (the cells add them back)
+    finger_flow:
+      desired_rotation: {axis: [1.0, 0.0, 0.0], angle_deg: 90.0}
+      finger_gain: [80.0, 1.0, 260.0]
+      object_extent: point
+      object_symmetry: none
+      stiffness: [20.0, 20.0, 20.0]
 cells:
-  paper_pose: {}
+  paper_pose:
+    hull: {inflation: 0.5}
   rule_pose:
     overrides: &pose
       controller:
         finger_flow:
           desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846, 0.32361557711818467], angle_deg: 96.7177134641804}
+    hull: {inflation: 0.5}
   closing_rule:
     overrides: &closing
       controller:
         finger_flow:
           desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846, 0.32361557711818467], angle_deg: 96.7177134641804}
           finger_gain: [5120.0, 5120.0, 260.0]
+    hull: {inflation: 0.5}
   clearance_rule:
     overrides: *closing
     hull: {inflation: 1.0}
@@ -59,4 +69,14 @@ cells:
     overrides:
       <<: *fingers
       setup: {initial_speed: [0.0, 0.0]}
+    hull: {inflation: 1.0}
+  shipped:  # finger_rule with the cylinder's spin free and K = 5 /s: the shipped parameters
+    overrides:
+      controller:
+        finger_flow:
+          desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846, 0.32361557711818467], angle_deg: 96.7177134641804}
+          finger_gain: [2560.0, 2560.0, 1040.0]
+          object_extent: capsule
+          object_symmetry: axis
+          stiffness: [5.0, 5.0, 5.0]
     hull: {inflation: 1.0}

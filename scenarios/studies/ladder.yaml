@@ -2,7 +2,9 @@
 # before it, on the same starts (trial k has the seed [seed, k] in every cell, and every start
 # is judged on the arm, so a floating hand starts where the arm's start puts it):
 # perception, then the arm's servo tracking, then the arm itself, then the object's motion.
-# Compare the rungs' paired outcomes (McNemar, in study.json) to locate a loss.
+# Compare the rungs' paired outcomes (McNemar, in study.json) to locate a loss. Every rung runs
+# the shipped parameters (robots/neodavid/finger_flow.yaml: the grasp pose's, closing and
+# clearance rules, the capsule object, the cylinder's spin free, K = 5 /s).
 title: "Ladder: the layers between Finger Flow and a grasp, removed one at a time"
 scenario: roly_poly
 trials: 100

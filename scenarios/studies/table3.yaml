@@ -13,7 +13,7 @@ scenario: roly_poly
 trials: 60
 overrides:
   duration: 10.0
-  setup: {start_region: cone, start_distance: [0.4, 0.5]}
+  setup: {side: palmar, start_region: cone, start_distance: [0.4, 0.5]}  # D_0 lies above the palm
 cells:
   small_low:
     overrides:

@@ -30,6 +30,10 @@ class RolyPoly(Task):
         # a pedestal under the cylinder, at the height of its base: small, so that the arm
         # reaching around it from below (dorsal starts) does not run into its top
         "table_radius": 0.1,
+        # where the cylinder's centre stands [m] (world): "a cylindrical object is placed on a
+        # tabletop ... we initialize the robot hand at various positions around" it (Sec. 6.4);
+        # a place where the arm holds it at the grasp pose well inside its joint limits
+        "object_centre": [0.35, -0.45, 1.34],
     }
     choices: ClassVar[dict[str, tuple[str, ...]]] = {
         "side": ("palmar", "dorsal", "both"),
@@ -60,6 +64,9 @@ class RolyPoly(Task):
         velocity = speed * np.array([math.cos(angle), math.sin(angle), 0.0])
         placed = replace(bottle, position=tuple(centre + np.array([0, 0, 1e-4])))
         return Placement(bottle=placed, table=table, velocity=velocity)
+
+    def object_centre(self, scenario: Any) -> FloatArray | None:
+        return np.asarray(scenario.setup["object_centre"], dtype=float)
 
     def knocked_over(self, pose: FloatArray) -> bool:
         return not upright(pose)

@@ -15,6 +15,8 @@ import numpy as np
 from fingerflow.scenarios.spec import scenario_from_dict
 from fingerflow.scenarios.trial import run_trial
 
+from fingerflow._yaml import deep_merge
+
 FILE = Path(__file__).resolve().parent / "data" / "golden.json"
 CASES: dict[str, dict[str, Any]] = {
     "tabletop": {"kind": "tabletop"},
@@ -25,25 +27,19 @@ CASES: dict[str, dict[str, Any]] = {
     "roly_poly_pbvs": {"kind": "roly_poly", "controller": {"kind": "pbvs"}},
     "roly_poly_open_loop": {"kind": "roly_poly", "controller": {"kind": "open_loop_ff"}},
     "roly_poly_floating": {"kind": "roly_poly", "robot": {"name": "neodavid", "mount": "floating"}},
-    # long enough to grasp, pour or carry, and (handover) release: the floating hand's rules
-    "rules_floating": {"kind": "roly_poly", "duration": 8.0, "robot": {"name": "neodavid", "mount": "floating"}},
-    "rules_arm": {"kind": "roly_poly", "duration": 8.0},
-    "rules_handover": {"kind": "handover", "duration": 8.0},
+    # long enough to grasp, pour or carry, and (handover) release
+    "long_floating": {"kind": "roly_poly", "duration": 8.0, "robot": {"name": "neodavid", "mount": "floating"}},
+    "long_arm": {"kind": "roly_poly", "duration": 8.0},
+    "long_handover": {"kind": "handover", "duration": 8.0},
 }
-RULES = {  # scenarios/studies/grasp_pose.yaml's finger_rule cell
-    "desired_rotation": {
-        "axis": [0.8891264907159884, 0.3236155771181846, 0.32361557711818467],
-        "angle_deg": 96.7177134641804,
-    },
-    "finger_gain": [2560.0, 2560.0, 1040.0],
-    "object_extent": "capsule",
-}
+# the roly-poly's 6 cm cylinder rests on the palm with its centre at 3 cm (as roly_poly.yaml)
+ROLY_POLY = {"controller": {"finger_flow": {"attractor": [0.0, 0.0, 0.03]}}}
 DURATION = 2.0
 TRIALS = (0, 1)
 
 
 def trials(name: str) -> tuple[int, ...]:
-    return (0,) if name.startswith("rules_") else TRIALS
+    return (0,) if name.startswith("long_") else TRIALS
 
 
 def digest(arrays: Any) -> dict[str, list[float]]:
@@ -57,8 +53,8 @@ def digest(arrays: Any) -> dict[str, list[float]]:
 
 def run_case(name: str, trial: int) -> dict[str, Any]:
     data = {"duration": DURATION, "seed": 3, **CASES[name]}
-    if name.startswith("rules_"):
-        data["controller"] = {"finger_flow": RULES}
+    if data["kind"] == "roly_poly":
+        data = deep_merge(data, ROLY_POLY)
     with tempfile.TemporaryDirectory() as folder:
         scenario = scenario_from_dict(data, Path(folder), name)
         row = dict(run_trial(scenario, trial, Path(folder)))

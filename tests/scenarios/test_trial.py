@@ -175,7 +175,8 @@ def test_starts_are_drawn_in_the_requested_region(region: str, tmp_path: Path) -
     from fingerflow.flow import Region, semi_tangent_flow
     from fingerflow.hull import HandHull
 
-    scenario = scenario_from_dict({"kind": "roly_poly", "setup": {"start_region": region}}, tmp_path)
+    setup = {"start_region": region, "side": "palmar" if region == "cone" else "both"}
+    scenario = scenario_from_dict({"kind": "roly_poly", "setup": setup}, tmp_path)
     robot = PinocchioRobot(scenario.robot)
     params = scenario.controller.finger_flow
     hull = HandHull(params.hull, params.hand_cage, params.object_radius)
@@ -184,6 +185,41 @@ def test_starts_are_drawn_in_the_requested_region(region: str, tmp_path: Path) -
     assert in_cone.all() if region == "cone" else not in_cone.any()
     assert all(start_region_test(scenario)(x) for x in xs)
     assert not start_region_test(scenario)(np.array([0.0, 0.3, 0.0]))  # beside the little finger
+
+
+def test_the_roly_poly_stands_at_one_place_and_the_hand_starts_around_it(tmp_path: Path) -> None:
+    """Sec. 6.4: the cylinder is placed on a table and the hand starts around it: every start
+    has the object at setup.object_centre, the hand setup.start_distance from it on the side
+    drawn for the trial (both sides drawn), and no joint within START_MARGIN of a limit; a
+    place the arm cannot hold at the grasp pose, and D_0 starts on the dorsal side, are
+    refused, naming the field."""
+    from fingerflow.robots.pinocchio_model import PinocchioRobot
+    from fingerflow.scenarios.start import START_MARGIN, draw_setup, hand_start_x
+
+    scenario = scenario_from_dict(load_mapping(SHIPPED["roly_poly"]), SHIPPED["roly_poly"].parent, "roly_poly")
+    robot = PinocchioRobot(scenario.robot)
+    lim = robot.limits()
+    x_star = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
+    low, high = scenario.setup["start_distance"]
+    sides = set()
+    for k in range(12):
+        setup = draw_setup(scenario, k, robot)
+        assert setup.scene.bottle is not None
+        assert np.allclose(setup.scene.bottle.position, np.add(scenario.setup["object_centre"], [0, 0, 1e-4]))
+        x = hand_start_x(setup, robot, scenario)
+        assert low - 1e-3 <= np.linalg.norm(x - x_star) <= high + 1e-3
+        assert (x[2] >= 0) == (setup.side == "palmar")
+        assert np.all(setup.q_arm >= lim.lower[:5] + START_MARGIN - 1e-9)
+        assert np.all(setup.q_arm <= lim.upper[:5] - START_MARGIN + 1e-9)
+        sides.add(setup.side)
+    assert sides == {"palmar", "dorsal"}
+    far = scenario_from_dict({"kind": "roly_poly", "setup": {"object_centre": [1.2, -0.4, 1.2]}}, tmp_path)
+    with pytest.raises(ValueError, match=r"setup.object_centre \[1.2, -0.4, 1.2\]: the arm cannot hold"):
+        draw_setup(far, 0, robot)
+    cone = scenario_from_dict({"kind": "roly_poly", "setup": {"start_region": "cone"}}, tmp_path)
+    with pytest.raises(ValueError, match=r"set setup.side: palmar"):
+        for k in range(10):  # a dorsal trial among them
+            draw_setup(cone, k, robot)
 
 
 @pytest.mark.parametrize("robot", ["neodavid", "allegro_xarm7"])

@@ -1,0 +1,141 @@
+"""Where the arm can hold an object at the grasp pose (ours).
+
+Finger Flow grasps with one fixed pose (Sec. 6.4): the object's centre at ``x*`` and its
+orientation ``ᴴR_d`` in ``{H}``. For a cylinder (Assumption 1) only its axis matters, so the
+grasp asks the active joints ``q`` for five things: the hand point ``x*`` at the object's
+centre ``c`` [m] and ``ᴴR_d e_3`` (the object's axis in ``{H}``) on the object's axis ``a``
+(world, unit):
+
+    r(q) = [ (p_H(q) + R_H(q) x* - c) / σ ;  R_H(q) ᴴR_d e_3 - a ] = 0          (σ = 0.5 mm)
+
+On a 5-joint arm (footnote 6) these are five equations in five unknowns: the grasp posture
+is isolated, and it may lie outside the joint limits or not exist at all. A start from which
+the arm cannot hold the object at the grasp pose within its limits tests the arm, not the
+method; :func:`grasp_posture` says which (the scenarios' start draw uses it).
+
+Where the posture is found it may still be singular for the task: at the border of the
+places where the arm can hold the object at this pose, the 5x5 task Jacobian
+
+    T(q) = [ J_v - [x*]x J_w ;  (I - a_H a_Hᵀ) J_w ]        (a_H = ᴴR_d e_3; J in {H}, LOCAL)
+
+(the velocity of the hand point at ``x*`` and the turn of the object's axis, its spin left
+out) loses rank, and near it the arm cannot turn the object's axis while it holds ``x*``
+still. :attr:`GraspPosture.conditioning` is its smallest singular value: the object's place
+should keep it well above 0 as well as the limits' margin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from fingerflow.robots.pinocchio_model import PinocchioRobot
+from scipy.optimize import least_squares
+
+from fingerflow._checks import FloatArray
+
+POSITION_SCALE = 5e-4  # σ [m]: a position residual of σ weighs as much as a unit axis error
+TOLERANCE = 0.5  # |r| below this counts as reached (x* within ~0.25 mm, the axis within ~0.4°)
+
+
+@dataclass(frozen=True)
+class GraspPosture:
+    """The active joints [rad] holding the object at the grasp pose, their smallest distance
+    to a position limit [rad] and the task's conditioning there."""
+
+    q: FloatArray
+    margin: float
+    conditioning: float  # the smallest singular value of T(q) (module docstring)
+
+
+def grasp_posture(
+    robot: PinocchioRobot,
+    centre: FloatArray,
+    axis: FloatArray,
+    attractor: FloatArray,
+    desired_rotation: FloatArray,
+    starts: list[FloatArray],
+) -> GraspPosture | None:
+    """Of the grasp postures found from ``starts`` (active joints [rad]), the one farthest from
+    the limits; ``None`` if none reaches the residual's tolerance within the limits. ``centre``
+    [m] and the unit ``axis`` are the object's in the world, ``attractor`` is ``x*`` [m] in
+    ``{H}``, ``desired_rotation`` ``ᴴR_d``."""
+    spec = robot.spec
+    n = len(spec.arm_active)
+    lim = robot.limits()
+    lower, upper = lim.lower[:n], lim.upper[:n]
+    q_full = spec.home()
+    c, a = np.asarray(centre, dtype=float), np.asarray(axis, dtype=float)
+    x_star, axis_hand = np.asarray(attractor, dtype=float), np.asarray(desired_rotation)[:, 2]
+
+    def residual(q: FloatArray) -> FloatArray:
+        q_full[:n] = q
+        hand = robot.frame_pose(q_full, "hand")
+        rot = hand[:3, :3]
+        return np.concatenate([(hand[:3, 3] + rot @ x_star - c) / POSITION_SCALE, rot @ axis_hand - a])
+
+    best: GraspPosture | None = None
+    for start in starts:
+        fit = least_squares(residual, np.clip(start, lower, upper), bounds=(lower, upper))
+        if float(np.linalg.norm(fit.fun)) < TOLERANCE:
+            margin = float(np.min(np.minimum(fit.x - lower, upper - fit.x)))
+            if best is None or margin > best.margin:
+                q_full[:n] = fit.x
+                best = GraspPosture(
+                    q=fit.x, margin=margin, conditioning=task_conditioning(robot, q_full, x_star, axis_hand)
+                )
+    return best
+
+
+def task_conditioning(robot: PinocchioRobot, q_full: FloatArray, attractor: FloatArray, axis_hand: FloatArray) -> float:
+    """The smallest singular value of :func:`task_jacobian`."""
+    return float(np.linalg.svd(task_jacobian(robot, q_full, attractor, axis_hand), compute_uv=False)[-1])
+
+
+def task_jacobian(
+    robot: PinocchioRobot, q_full: FloatArray, attractor: FloatArray, axis_hand: FloatArray
+) -> FloatArray:
+    """``T(q)`` (6, n) of the module docstring (its last 3 rows have rank 2) at the full
+    configuration ``q_full``, for ``x*`` = ``attractor`` [m] and the object's unit axis
+    ``axis_hand`` in ``{H}``; columns the active joints, rows in ``{H}`` [m/rad, 1/rad]."""
+    n = len(robot.spec.arm_active)
+    jac = robot.jacobian(robot.to_reduced(q_full), "hand")[:, :n]  # LOCAL_WORLD_ALIGNED
+    rot = robot.frame_pose(q_full, "hand")[:3, :3]
+    j_v, j_w = rot.T @ jac[:3], rot.T @ jac[3:]  # in {H}
+    x1, x2, x3 = np.asarray(attractor, dtype=float).tolist()
+    skew = np.array([[0.0, -x3, x2], [x3, 0.0, -x1], [-x2, x1, 0.0]])
+    a = np.asarray(axis_hand, dtype=float)
+    task: FloatArray = np.vstack([j_v - skew @ j_w, j_w - np.outer(a, a @ j_w)])
+    return task
+
+
+def posture_placing_object(
+    robot: PinocchioRobot,
+    centre: FloatArray,
+    x_hand: FloatArray,
+    near: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+) -> FloatArray | None:
+    """The active joints nearest ``near`` [rad] at which the point ``centre`` [m] (world) lies
+    at ``x_hand`` [m] in ``{H}``; ``None`` if none is found within ``TOLERANCE`` (x_hand within
+    ~0.25 mm). Only the first ``len(lower)`` joints move, within ``[lower, upper]``; the rest
+    keep ``near``'s values. A start of a trial: the object where it stands, the hand drawn
+    around it. Minimises ``|(R_Hᵀ (c - p_H) - x_hand) / σ|² + |q - near|²``."""
+    spec = robot.spec
+    n, m = len(spec.arm_active), len(lower)
+    q_full = spec.home()
+    q_full[:n] = near
+    c, x = np.asarray(centre, dtype=float), np.asarray(x_hand, dtype=float)
+    start = np.asarray(near, dtype=float)[:m]
+
+    def residual(q: FloatArray) -> FloatArray:
+        q_full[:m] = q
+        hand = robot.frame_pose(q_full, "hand")
+        return np.concatenate([(hand[:3, :3].T @ (c - hand[:3, 3]) - x) / POSITION_SCALE, q - start])
+
+    fit = least_squares(residual, np.clip(start, lower, upper), bounds=(lower, upper))
+    if float(np.linalg.norm(fit.fun[:3])) >= TOLERANCE:
+        return None
+    found: FloatArray = np.concatenate([fit.x, np.asarray(near, dtype=float)[m:]])
+    return found

@@ -1,0 +1,76 @@
+"""Where the arm can hold the object at the grasp pose: the task Jacobian, the shipped place."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from fingerflow.robots.grasp_reach import GraspPosture, grasp_posture, task_conditioning, task_jacobian
+from fingerflow.robots.pinocchio_model import PinocchioRobot
+from fingerflow.robots.spec import RobotSpec
+from fingerflow.scenarios.spec import load_scenario
+from fingerflow.scenarios.study import STUDIES, load_study
+
+from fingerflow.params import axis_angle
+
+UP = np.array([0.0, 0.0, 1.0])
+
+
+def test_the_task_jacobian_is_the_derivative_of_the_point_and_the_axis(
+    neodavid: RobotSpec, rng: np.random.Generator
+) -> None:
+    """Columns against central differences: the point x* moves in {H} as T's first 3 rows say;
+    the axis turns at ``ω × a``, and T's last rows are ``(I - a aᵀ) ω = a × (ω × a)``."""
+    robot = PinocchioRobot(neodavid)
+    n = len(neodavid.arm_active)
+    lim = robot.limits()
+    x_star = np.array([0.01, -0.02, 0.03])
+    for _ in range(5):
+        q = neodavid.home()
+        q[:n] = rng.uniform(lim.lower[:n] + 0.2, lim.upper[:n] - 0.2)
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        task = task_jacobian(robot, q, x_star, axis)
+        rot = robot.frame_pose(q, "hand")[:3, :3]
+        for i in range(n):
+            h = 1e-6
+            plus, minus = q.copy(), q.copy()
+            plus[i] += h
+            minus[i] -= h
+            up, down = robot.frame_pose(plus, "hand"), robot.frame_pose(minus, "hand")
+            point = rot.T @ ((up[:3, 3] + up[:3, :3] @ x_star) - (down[:3, 3] + down[:3, :3] @ x_star)) / (2 * h)
+            turn = rot.T @ (up[:3, :3] @ axis - down[:3, :3] @ axis) / (2 * h)
+            assert np.allclose(task[:3, i], point, atol=1e-7)
+            assert np.allclose(task[3:, i], np.cross(axis, turn), atol=1e-7)
+        assert task_conditioning(robot, q, x_star, axis) == np.linalg.svd(task, compute_uv=False)[-1]
+
+
+def _rules(name: str = "ladder") -> np.ndarray:
+    return load_study(STUDIES[name], trials=1).cells[0].scenario.controller.finger_flow.desired_rotation
+
+
+def test_the_roly_polys_place_holds_the_rules_grasp_pose_well_inside_the_limits(neodavid: RobotSpec) -> None:
+    """The shipped roly-poly stands where the 5 joints hold the rules' grasp pose far from
+    their limits and from a singular task; with the wrist straight (the lock this model
+    had) the same pose there is singular: the lock of robot.yaml is what makes it reachable."""
+    scenario = load_scenario("scenarios/roly_poly.yaml")
+    centre = np.asarray(scenario.setup["object_centre"])
+    x_star = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
+    n = len(neodavid.arm_active)
+
+    def posture(spec: RobotSpec) -> GraspPosture | None:
+        robot = PinocchioRobot(spec)
+        lim = robot.limits()
+        starts = [spec.home()[:n], *np.random.default_rng(0).uniform(lim.lower[:n], lim.upper[:n], (6, n))]
+        return grasp_posture(robot, centre, UP, x_star, _rules(), starts)
+
+    shipped = posture(neodavid)
+    assert shipped is not None and shipped.margin > 0.5 and shipped.conditioning > 0.08, shipped
+    straight = posture(dataclasses.replace(neodavid, arm_locked={"wrist_1": 0.0, "wrist_2": 0.0}))
+    assert straight is None or straight.conditioning < 0.01, straight
+    paper = axis_angle(np.array([1.0, 0.0, 0.0]), np.pi / 2)  # Table D.9's pose is not held there
+    robot = PinocchioRobot(neodavid)
+    lim = robot.limits()
+    starts = [neodavid.home()[:n], *np.random.default_rng(0).uniform(lim.lower[:n], lim.upper[:n], (6, n))]
+    found = grasp_posture(robot, centre, UP, x_star, paper, starts)
+    assert found is None or found.margin < 0.1 or found.conditioning < 0.05
