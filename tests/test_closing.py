@@ -59,11 +59,17 @@ def test_a_long_objects_axis_is_checked_and_the_rules_gain_for_it_passes() -> No
     closes the thumb and index tips on its body; the gain `fingerflow closing --choose
     --object-height 0.2` picked on seed 0, diag(5120, 5120, 260), passes on another seed."""
     base = load_spec("neodavid").finger_flow
+    paper = FingerFlowParams.default()  # Table D.9's Q_f, R_d and the paper's r_o/2 padding
     params = replace(
         base,
+        hull=replace(base.hull, inflation=0.5),
         object_radius=0.03,
+        object_extent="point",
         flow=replace(base.flow, attractor_height=0.03),
-        desired_rotation=spun(base.desired_rotation, 40.0),
+        finger_gain=paper.finger_gain,
+        desired_rotation=spun(paper.desired_rotation, 40.0),
+        stiffness=paper.stiffness,
+        object_symmetry=paper.object_symmetry,
     )
     ff = FingerFlow(params)
     starts = closing_starts(ff, 6, SEED)
@@ -72,10 +78,10 @@ def test_a_long_objects_axis_is_checked_and_the_rules_gain_for_it_passes() -> No
         FingerFlow(replace(params, finger_gain=np.array([5120.0, 5120.0, 260.0]))), starts, SEED, half_length=half
     )
     assert chosen.passed, chosen
-    paper = closing_check(ff, starts, SEED, half_length=half)
-    assert not paper.passed and paper.entered > 0, paper
+    table = closing_check(ff, starts, SEED, half_length=half)
+    assert not table.passed and table.entered > 0, table
     # the centre alone misses what the axis shows
-    assert closing_check(ff, starts, SEED).entered <= paper.entered
+    assert closing_check(ff, starts, SEED).entered <= table.entered
 
 
 def test_the_real_fingers_are_asked_only_while_the_object_is_out_of_the_cage(neodavid_ff: FingerFlow) -> None:

@@ -45,7 +45,7 @@ def _on_the_boundary(ff: FingerFlow, axis: np.ndarray) -> np.ndarray:
         centre = np.array([0.10, 0.0, x3])
         return float(hull.gamma(centre[None] + offsets[:, None] * axis[None]).min())
 
-    low, high = 0.05, 0.07  # an axis point inside at 5 cm, clear at 7 cm
+    low, high = 0.05, 0.10  # an axis point inside at 5 cm, clear at 10 cm
     assert lowest(low) < 1.0 < lowest(high)
     for _ in range(60):
         mid = 0.5 * (low + high)

@@ -17,6 +17,8 @@ cells:
   original:
     paper: {rate: 0.98}
   thickness_double:
+    # the thicker padded palm's top is at 0.035 m, above the roly-poly's x*: lift x* by as much
+    overrides: {controller: {finger_flow: {attractor: [0.0, 0.0, 0.04]}}}
     hull: {thickness: 0.04}
     paper: {rate: 0.71, difference: -0.27}
   thickness_half:

@@ -14,7 +14,7 @@ def test_robot_check_prints_the_figures_as_json(capsys: pytest.CaptureFixture[st
     for key in ("coverage_cage", "void_cage", "coverage_power", "fk_max_error_m"):
         assert isinstance(figures[key], float)
     assert figures["fk_max_error_m"] < 1e-6
-    assert figures["closing_finger_gain"] == [80.0, 1.0, 260.0] and figures["closing_starts"] == 4
+    assert figures["closing_finger_gain"] == [2560.0, 2560.0, 1040.0] and figures["closing_starts"] == 4
     assert isinstance(figures["closing_passed"], bool) and 0 <= figures["closing_reached"] <= 4
     assert 0 <= figures["closing_touched_before_caged"] <= 4
 

@@ -90,10 +90,11 @@ def test_a_minkowski_hull_clears_the_hand_that_the_papers_inflation_overlaps(neo
     from fingerflow.robots.coverage import clearance
 
     q = neodavid.home()  # fingers in the hand cage
-    paper = clearance(PinocchioRobot(neodavid), q, np.random.default_rng(0), 0.03)
-    hull = replace(neodavid.finger_flow.hull, inflation=1.0)
-    minkowski_spec = replace(neodavid, finger_flow=replace(neodavid.finger_flow, hull=hull))
-    minkowski = clearance(PinocchioRobot(minkowski_spec), q, np.random.default_rng(0), 0.03)
+    assert neodavid.finger_flow.hull.inflation == 1.0  # the shipped hull is the Minkowski sum
+    hull = replace(neodavid.finger_flow.hull, inflation=0.5)
+    paper_spec = replace(neodavid, finger_flow=replace(neodavid.finger_flow, hull=hull))
+    paper = clearance(PinocchioRobot(paper_spec), q, np.random.default_rng(0), 0.03)
+    minkowski = clearance(PinocchioRobot(neodavid), q, np.random.default_rng(0), 0.03)
     covered = coverage(PinocchioRobot(neodavid), q, np.random.default_rng(0), volume_samples=1000).coverage
     assert paper.clearance < 0.5 < 0.95 <= minkowski.clearance
     assert minkowski.clearance >= covered - 0.02  # it clears (about) every point it covers

@@ -8,8 +8,6 @@ from fingerflow.robots.coverage import hand_primitives
 from fingerflow.robots.finger_clearance import FingerClearance
 from fingerflow.robots.load import load_spec
 
-from fingerflow.cage import spun
-
 RADIUS = 0.03
 
 
@@ -40,8 +38,8 @@ def test_the_palm_is_left_out_and_closing_fingers_come_nearer(clearance: FingerC
     q[len(spec.arm_joints) :] = cage
     links = {p.link for p in hand_primitives(clearance.robot, q)}
     assert spec.palm_link in links and spec.palm_link not in {p.link for p in clearance.fingers(cage)}
-    # at x*, on the palm, along the grasp pose's rule for the 20 cm roly-poly
-    seated, axis = np.array([0.0, 0.0, 0.03]), spun(spec.finger_flow.desired_rotation, 40.0)[:, 2]
+    # at x*, on the palm, along the grasp pose's rule for the 20 cm roly-poly (the shipped R_d)
+    seated, axis = np.array([0.0, 0.0, 0.03]), spec.finger_flow.desired_rotation[:, 2]
     values = [clearance(seated, axis, cage + e * (power - cage)) for e in (0.0, 0.5, 1.0)]
     assert values[0] > 0.0 > values[2] and values[0] > values[1] > values[2]
 

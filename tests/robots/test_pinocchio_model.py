@@ -54,9 +54,12 @@ def test_hand_frame_follows_the_paper(neodavid: RobotSpec) -> None:
     tip = np.linalg.inv(hand) @ robot.pose("middle_tip")
     assert tip[0, 3] > 0.15 and abs(tip[1, 3]) < 1e-12
     assert abs(tip[2, 3] - neodavid.finger_flow.hull.palm_height) < 1e-12
-    # the attractor lies 2.5 cm above the palm's surface: a 5 cm bottle on the palm
+    # the paper's attractor (Table D.9) lies 2.5 cm above the palm's surface: a 5 cm bottle on
+    # the palm (this model's own x* is higher, robots/neodavid/finger_flow.yaml)
+    from fingerflow.params import FingerFlowParams
+
     palm_top = neodavid.finger_flow.hull.palm_height + 0.01
-    assert neodavid.finger_flow.flow.attractor_height - palm_top == pytest.approx(0.025)
+    assert FingerFlowParams.default().flow.attractor_height - palm_top == pytest.approx(0.025)
 
 
 def test_bad_input_is_named(pin_robot: PinocchioRobot) -> None:

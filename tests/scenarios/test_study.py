@@ -106,7 +106,11 @@ def test_a_reduced_table4_gives_every_hull_the_same_thumb_side_starts(
     figures = _study("table4", tmp_path, 1, capsys, "--workers", "2")
     study = load_study(STUDIES["table4"], trials=1)
     starts = {c.name: [r["start_x"] for r in _rows(tmp_path / c.name)] for c in study.cells}
-    assert len({json.dumps(s) for s in starts.values()}) == 1
+    # the same start relative to x* (the doubled hull's padded palm lifts its x* by 1 cm)
+    lift = {c.name: c.scenario.controller.finger_flow.flow.attractor_height for c in study.cells}
+    relative = {n: np.subtract(s, [0.0, 0.0, lift[n]]) for n, s in starts.items()}  # to the solver's 0.25 mm
+    assert all(np.allclose(r, relative["original"], atol=1e-4) for r in relative.values()), relative
+    assert all(starts[n] == starts["original"] for n in starts if lift[n] == lift["original"])
     thumb = next(k.alpha for k in study.cells[0].scenario.controller.finger_flow.hull.knots if k.name == "thumb")
     for x in starts["original"]:
         assert abs((math.atan2(x[1], x[0]) - thumb + math.pi) % (2 * math.pi) - math.pi) <= math.radians(45)
@@ -170,7 +174,7 @@ def test_the_ladder_runs_its_rungs_on_the_same_starts(tmp_path: Path, capsys: py
 
 
 def test_the_grasp_pose_study_adds_one_rule_per_cell(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    cells = ["paper_pose", "rule_pose", "closing_rule", "clearance_rule", "capsule", "finger_rule", "still"]
+    cells = ["paper_pose", "rule_pose", "closing_rule", "clearance_rule", "capsule", "finger_rule", "still", "shipped"]
     study = load_study(STUDIES["grasp_pose"])
     assert [c.name for c in study.cells] == cells
     ff = {c.name: c.scenario.controller.finger_flow for c in study.cells}
@@ -180,6 +184,9 @@ def test_the_grasp_pose_study_adds_one_rule_per_cell(tmp_path: Path, capsys: pyt
     assert (ff["clearance_rule"].object_extent, ff["capsule"].object_extent) == ("point", "capsule")
     assert ff["finger_rule"].finger_gain.tolist() == ff["still"].finger_gain.tolist() == [2560.0, 2560.0, 1040.0]
     assert all(c.scenario.robot.plant.mount == "floating" and c.scenario.tracker.perfect for c in study.cells)
+    shipped, robot = ff["shipped"], study.cells[0].scenario.robot.finger_flow  # the last cell: the defaults
+    assert (shipped.object_symmetry, shipped.stiffness.tolist()) == (robot.object_symmetry, robot.stiffness.tolist())
+    assert np.allclose(shipped.desired_rotation, robot.desired_rotation) and shipped.hull.inflation == 1.0
     figures = _study("grasp_pose", tmp_path, 1, capsys, "--workers", "2", "--cells", "capsule,finger_rule")
     assert [name for name in cells if name in figures] == ["capsule", "finger_rule"]
     assert figures["finger_rule"]["vs_previous"]["cell"] == "capsule" and figures["capsule"]["trials"] == 1

@@ -28,7 +28,8 @@ def test_a_short_trial_runs_and_reports(kind: str, tmp_path: Path) -> None:
     assert saved["q"].shape[1] == len(scenario.robot.full_joints) and len(saved["t"]) >= 40
     distance = np.linalg.norm(saved["x"] - saved["attractor"], axis=1)  # object to x*, in {H}
     assert np.allclose(row["start_x"], saved["x"][0])
-    assert distance[-1] < 0.9 * distance[0]  # Finger Flow brings the object toward x*
+    # Finger Flow brings the object toward x* (the handover's holder may carry it off again)
+    assert distance.min() < 0.9 * distance[0]
     assert row["closest_distance"] <= distance.min() + 1e-9  # every tick, not only the recorded ones
     assert row["closest_distance"] > distance.min() - 0.01
     assert not row["held"] and row["time_to_grasp"] is None and row["outcome"] != "success"
@@ -155,8 +156,8 @@ def test_an_unlocked_wrist_gives_a_seven_joint_arm_that_runs(tmp_path: Path) -> 
     spec = scenario.robot
     assert spec.arm_active[-2:] == ("wrist_1", "wrist_2") and spec.arm_locked == {}
     assert spec.full_joints == scenario_from_dict({"kind": "roly_poly"}, tmp_path).robot.full_joints
-    assert len(spec.home_arm) == 7 and np.allclose(spec.home_arm[5:], 0.0)
-    assert np.allclose(np.rad2deg(scenario.sequence.pour_posture), [25, 40, -10, 70, -60, 0, 0])
+    assert len(spec.home_arm) == 7 and np.allclose(spec.home_arm[5:], [0.0, -0.35])  # robot.yaml's lock
+    assert np.allclose(np.rad2deg(scenario.sequence.pour_posture), [25, 40, -10, 70, -60, 0, np.rad2deg(-0.35)])
     row = run_trial(scenario, 0, tmp_path)
     assert row["outcome"] in OUTCOMES and np.load(tmp_path / "trial_00000.npz")["q"].shape[1] == 27
     locked = scenario_from_dict({"kind": "roly_poly", "duration": 0.3}, tmp_path)
