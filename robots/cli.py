@@ -37,15 +37,13 @@ def cmd_closing(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def cmd_reach(args: argparse.Namespace) -> dict[str, Any]:
-    from fingerflow.robots.grasp_reach import grasp_posture
+    from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
     from fingerflow.robots.pinocchio_model import PinocchioRobot
 
     spec = load_spec(args.name)
     params = FingerFlow.from_yaml(args.params).params if args.params else spec.finger_flow
     robot = PinocchioRobot(spec)
-    n = len(spec.arm_active)
-    lim = robot.limits()
-    starts = [spec.home()[:n], *np.random.default_rng(0).uniform(lim.lower[:n], lim.upper[:n], (args.starts, n))]
+    starts = solver_starts(robot, args.starts)
     centre = np.asarray(args.centre, dtype=float)
     x_star = np.array([0.0, 0.0, params.flow.attractor_height])
     found = grasp_posture(robot, centre, np.array([0.0, 0.0, 1.0]), x_star, params.desired_rotation, starts)

@@ -48,6 +48,15 @@ class GraspPosture:
     conditioning: float  # the smallest singular value of T(q) (module docstring)
 
 
+def solver_starts(robot: PinocchioRobot, count: int, seed: int = 0) -> list[FloatArray]:
+    """Starts for :func:`grasp_posture`: home's active joints and ``count`` postures drawn
+    uniformly within the limits from ``seed`` [rad]."""
+    n = len(robot.spec.arm_active)
+    lim = robot.limits()
+    drawn = np.random.default_rng(seed).uniform(lim.lower[:n], lim.upper[:n], (count, n))
+    return [robot.spec.home()[:n], *drawn]
+
+
 def grasp_posture(
     robot: PinocchioRobot,
     centre: FloatArray,

@@ -126,7 +126,7 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
                 "set setup.side: palmar"
             )
     while attempt < tries and misses < 100 * tries:
-        q, side = _draw_posture(robot, scenario, rng, side_drawn)
+        q, side = _draw_posture(robot, scenario, rng, side_drawn, around_object=fixed is not None)
         direction = rng.normal(size=3)
         direction /= np.linalg.norm(direction)
         if (direction[2] > 0) != (side == "palmar"):
@@ -180,7 +180,11 @@ def _draw_side(scenario: Scenario, rng: np.random.Generator) -> str:
 
 
 def _draw_posture(
-    robot: PinocchioRobot, scenario: Scenario, rng: np.random.Generator, side: str | None = None
+    robot: PinocchioRobot,
+    scenario: Scenario,
+    rng: np.random.Generator,
+    side: str | None = None,
+    around_object: bool = False,
 ) -> tuple[FloatArray, str]:
     """The arm's start (its active joints, [rad]) around home, and the side facing the object
     (drawn unless given); clipped into the limits unless the object stands at one place. The
@@ -192,12 +196,11 @@ def _draw_posture(
     lo, hi = lim.lower[:n], lim.upper[:n]
     q = spec.home()[:n].copy()
     drawn = n - len(spec.unlocked)
-    fixed = task_for(scenario.kind).object_centre(scenario) is not None
-    spread = AROUND_OBJECT_SPREAD if fixed else POSTURE_SPREAD
+    spread = AROUND_OBJECT_SPREAD if around_object else POSTURE_SPREAD
     q[:drawn] = q[:drawn] + rng.uniform(-0.5, 0.5, drawn) * (2 * spread) * (hi - lo)[:drawn] / 2
     if side is None:
         side = _draw_side(scenario, rng)
-    if fixed:  # the start's posture is solved from it, within the limits (_posture_placing)
+    if around_object:  # the start's posture is solved from it, within the limits (_posture_placing)
         return q, side
     q[:drawn] = np.clip(q[:drawn], lo[:drawn], hi[:drawn])
     return q, side
@@ -223,15 +226,13 @@ def _check_grasp_reach(robot: PinocchioRobot, scenario: Scenario, centre: FloatA
     """Raise ``ValueError`` naming ``setup.object_centre`` unless the arm can hold the upright
     object there at the grasp pose (``x*``, ``ᴴR_d``'s axis) within its limits (checked once
     per scenario and process)."""
-    from fingerflow.robots.grasp_reach import grasp_posture
+    from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
 
     key = (scenario.name, repr((centre.tolist(), scenario.controller.finger_flow.desired_rotation.tolist())))
     if key in _GRASP_CHECKED:
         return
     params = scenario.controller.finger_flow
-    n = len(robot.spec.arm_active)
-    lim = robot.limits()
-    starts = [robot.spec.home()[:n], *np.random.default_rng(0).uniform(lim.lower[:n], lim.upper[:n], (6, n))]
+    starts = solver_starts(robot, 6)
     attractor = np.array([0.0, 0.0, params.flow.attractor_height])
     found = grasp_posture(robot, centre, np.array([0.0, 0.0, 1.0]), attractor, params.desired_rotation, starts)
     if found is None:

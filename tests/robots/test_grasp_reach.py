@@ -5,7 +5,13 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from fingerflow.robots.grasp_reach import GraspPosture, grasp_posture, task_conditioning, task_jacobian
+from fingerflow.robots.grasp_reach import (
+    GraspPosture,
+    grasp_posture,
+    solver_starts,
+    task_conditioning,
+    task_jacobian,
+)
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.spec import RobotSpec
 from fingerflow.scenarios.spec import load_scenario
@@ -56,13 +62,10 @@ def test_the_roly_polys_place_holds_the_rules_grasp_pose_well_inside_the_limits(
     scenario = load_scenario("scenarios/roly_poly.yaml")
     centre = np.asarray(scenario.setup["object_centre"])
     x_star = np.array([0.0, 0.0, scenario.controller.finger_flow.flow.attractor_height])
-    n = len(neodavid.arm_active)
 
     def posture(spec: RobotSpec) -> GraspPosture | None:
         robot = PinocchioRobot(spec)
-        lim = robot.limits()
-        starts = [spec.home()[:n], *np.random.default_rng(0).uniform(lim.lower[:n], lim.upper[:n], (6, n))]
-        return grasp_posture(robot, centre, UP, x_star, _rules(), starts)
+        return grasp_posture(robot, centre, UP, x_star, _rules(), solver_starts(robot, 6))
 
     shipped = posture(neodavid)
     assert shipped is not None and shipped.margin > 0.5 and shipped.conditioning > 0.08, shipped
@@ -70,7 +73,5 @@ def test_the_roly_polys_place_holds_the_rules_grasp_pose_well_inside_the_limits(
     assert straight is None or straight.conditioning < 0.01, straight
     paper = axis_angle(np.array([1.0, 0.0, 0.0]), np.pi / 2)  # Table D.9's pose is not held there
     robot = PinocchioRobot(neodavid)
-    lim = robot.limits()
-    starts = [neodavid.home()[:n], *np.random.default_rng(0).uniform(lim.lower[:n], lim.upper[:n], (6, n))]
-    found = grasp_posture(robot, centre, UP, x_star, paper, starts)
+    found = grasp_posture(robot, centre, UP, x_star, paper, solver_starts(robot, 6))
     assert found is None or found.margin < 0.1 or found.conditioning < 0.05
