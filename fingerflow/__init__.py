@@ -1,6 +1,7 @@
 """Finger Flow: reactive reach-while-grasp for an arm with a multi-fingered hand.
 
-The method of Wang et al. (DLR), numpy only, for embedding in any robot stack::
+The method of Wang et al. (DLR), on numpy and one compiler (numba), for embedding in any robot
+stack::
 
     from fingerflow import FingerFlow
     ff = FingerFlow.default()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 
+import numba
 import numpy as np
 
 from fingerflow.controller import FingerFlow
@@ -18,9 +19,10 @@ def _times(call, repeats: int) -> np.ndarray:  # type: ignore[no-untyped-def]
     return out
 
 
-def bench_step(ff: FingerFlow, repeats: int = 5000, batch: int = 20000, seed: int = 0) -> dict[str, float]:
+def bench_step(ff: FingerFlow, repeats: int = 5000, batch: int = 200_000, seed: int = 0) -> dict[str, float]:
     """Median and p99 [µs] of ``ff.step`` and ``ff.object_flow`` at random object states,
-    and the throughput [points/s] of ``ff.object_flow_batch`` on ``batch`` points."""
+    and the throughput [points/s] of ``ff.object_flow_batch`` on ``batch`` points (every core:
+    ``batch_threads``)."""
     rng = np.random.default_rng(seed)
     q = ff.params.hand_cage
     points = ff.attractor + rng.uniform(-0.4, 0.4, size=(repeats, 3))
@@ -43,4 +45,5 @@ def bench_step(ff: FingerFlow, repeats: int = 5000, batch: int = 20000, seed: in
         "batch_points_per_s": float(batch / np.median(runs)),
         "repeats": float(repeats),
         "batch_points": float(batch),
+        "batch_threads": float(numba.get_num_threads()),
     }

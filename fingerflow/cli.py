@@ -73,7 +73,8 @@ def _table(figures: dict[str, Any]) -> str:
 def cmd_bench_step(args: argparse.Namespace) -> dict[str, Any]:
     from fingerflow.bench import bench_step
 
-    return bench_step(_controller(args), repeats=args.repeats, batch=args.batch)
+    given = {k: getattr(args, k) for k in ("repeats", "batch") if getattr(args, k) is not None}
+    return bench_step(_controller(args), **given)
 
 
 def cmd_verify(args: argparse.Namespace) -> dict[str, Any]:
@@ -288,8 +289,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench = sub.add_parser("bench", help="timing benchmarks").add_subparsers(dest="bench", required=True)
     p = add("step", "time ff.step, ff.object_flow and the batch flow", cmd_bench_step, bench)
-    p.add_argument("--repeats", type=count, default=5000)
-    p.add_argument("--batch", type=count, default=20000)
+    p.add_argument("--repeats", type=count, help="timed calls of ff.step (default 5000)")
+    p.add_argument("--batch", type=count, help="points of the batch flow (default 200000)")
 
     p = add("verify", "O1/O2 sweep: integrate the flow from random starts (Theorems 1-2)", cmd_verify)
     p.add_argument("--configurations", type=count, default=20)

@@ -17,35 +17,29 @@ Algorithm 1 of the paper, with the finger law of Sec. 5:
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from fingerflow import kernel
 from fingerflow._checks import FloatArray, as_array
 from fingerflow._yaml import ConfigError
-from fingerflow.extent import extent_flow
-from fingerflow.fingers import finger_targets
+from fingerflow.extent import axis_offsets
 from fingerflow.flow import Region, semi_tangent_flow
 from fingerflow.hull import HandHull
-from fingerflow.orientation import co_stiffness, nearest_desired_rotation, nearest_rotation
+from fingerflow.kernel import MAX_OBJECT_TWIST
+from fingerflow.orientation import co_stiffness, nearest_rotation
 from fingerflow.params import FingerFlowParams
-from fingerflow.point import PointHull, point_flow
 
-_EYE = np.eye(3)
-# An object farther than this from the hand [m] is taken at this distance in the same
-# direction: far from the hull the flow is the linear flow toward x*, which the speed limit
-# saturates anyway, and Γ (quadratic in the distance) stays finite for any finite input.
-FAR_DISTANCE = 1.0e3
-# The object's feed-forward twist is clipped to this per element [m/s, rad/s] (no tracker
-# reports more), so adding it can never overflow.
-MAX_OBJECT_TWIST = 1.0e6
+_F64 = np.dtype(np.float64)
+_REGIONS = tuple(Region)
 
 
-def _frozen(array: FloatArray) -> FloatArray:
-    array.flags.writeable = False
-    return array
+def _ready(value: object, shape: tuple[int, ...]) -> bool:
+    """Whether ``value`` is already what the kernel takes: a C-ordered float array of ``shape``."""
+    return type(value) is np.ndarray and value.dtype == _F64 and value.shape == shape and value.flags.c_contiguous
 
 
 @dataclass(frozen=True)
@@ -83,9 +77,6 @@ class FingerFlow:
     def __init__(self, params: FingerFlowParams) -> None:
         self.params = params
         self._g = co_stiffness(params.stiffness)
-        self._finger_gain = tuple(float(g) for g in params.finger_gain)
-        # Eq. (20) as ω = vee(asym(ᴴR_O · (ᴴR_dᵀ G))): the constant product once
-        self._rd_g = params.desired_rotation.T @ self._g
         hull = self.hull(params.hand_cage)
         palm_gap = params.flow.attractor_height - (hull.params.palm_height + hull.half_width)
         if palm_gap <= 0.0:
@@ -93,6 +84,15 @@ class FingerFlow:
                 f"attractor: x3* = {params.flow.attractor_height} m lies inside the extended palm "
                 f"(its top is at {params.flow.attractor_height - palm_gap:.4f} m); raise it or lower hull.palm.height"
             )
+        h = params.hull
+        capsule = params.object_extent == "capsule"
+        axial = axis_offsets(params.object_half_length, params.object_radius) if capsule else np.zeros(0)
+        # the kernel's constant inputs, packed once (fingerflow.kernel.step)
+        self._constants = kernel.step_constants(params, hull.m, hull.half_width, self._g, axial)
+        self._flow = kernel.flow_tuple(params.flow)
+        self._no_twist = np.zeros(6)
+        self._q_shape = (h.n_finger_joints,)
+        self._symmetric = params.object_symmetry == "axis"
 
     @staticmethod
     def default() -> FingerFlow:
@@ -115,9 +115,9 @@ class FingerFlow:
     def object_flow(self, x: FloatArray, q_fingers: FloatArray) -> FloatArray:
         """``f_t(x)`` (3,) [m/s] of Eq. (18) for one object position ``x`` (3,) [m] in ``{H}``."""
         point = as_array("x", x, (3,))
-        q = as_array("q_fingers", q_fingers, (self.params.hull.n_finger_joints,))
-        hull = PointHull(self.params.hull, q.tolist(), self.params.object_radius)
-        return np.array(point_flow(hull, point[0], point[1], point[2], self.params.flow)[0])
+        hull = self.hull(as_array("q_fingers", q_fingers, (self.params.hull.n_finger_joints,)))
+        v1, v2, v3, *_ = kernel.point_flow(*hull.posed, point[0], point[1], point[2], self._flow)
+        return np.array([v1, v2, v3])
 
     def object_flow_batch(self, points: FloatArray, q_fingers: FloatArray) -> FloatArray:
         """``f_t`` (N, 3) [m/s] at the rows of ``points`` (N, 3) [m], one hull for all."""
@@ -147,98 +147,82 @@ class FingerFlow:
         ``ValueError`` naming the argument for anything but finite real numbers of the right
         shape (text, complex, ragged, NaN, integers beyond the float range).
         """
-        p = self.params
-        x = as_array("object_position", object_position, (3,))
-        rotation = as_array("object_rotation", object_rotation, (3, 3))
-        q = as_array("q_fingers", q_fingers, (p.hull.n_finger_joints,))
-        x1, x2, x3 = x.tolist()
-        largest = max(abs(x1), abs(x2), abs(x3))
-        if largest > FAR_DISTANCE:  # same direction, at FAR_DISTANCE (computed without overflow)
-            unit = x / largest
-            x = unit * (FAR_DISTANCE / float(np.linalg.norm(unit)))
-            x1, x2, x3 = x.tolist()
-        size = float(np.abs(rotation).max())
-        if size > 2.0:  # not a rotation: its scale off first, so the check cannot overflow
-            rotation = rotation / size
-        if np.abs(rotation.T @ rotation - _EYE).max() > 1e-9:
-            rotation = nearest_rotation(rotation)
-        flow, region, gamma, eta, angle = point_flow(PointHull(p.hull, q.tolist(), p.object_radius), x1, x2, x3, p.flow)
-        angular = self.angular_velocity(rotation)  # Eq. (20), once per tick
-        if p.object_extent == "capsule":
-            hull, axis = self.hull(q), rotation[:, 2]
-            corrected, _ = extent_flow(
-                hull,
-                x,
-                axis,
-                p.object_half_length,
-                np.array(flow),
-                p.object_radius,
-                p.flow.barrier,
-                spin=np.array(angular),
-                compensated=p.compensate_rotation,
-            )
-            flow = (float(corrected[0]), float(corrected[1]), float(corrected[2]))
-        twist, saturated, epsilon, targets = self.references(x, rotation, flow, object_twist, angular)
+        x, rotation, q = object_position, object_rotation, q_fingers
+        twist = self._no_twist if object_twist is None else object_twist
+        if not (_ready(x, (3,)) and _ready(rotation, (3, 3)) and _ready(q, self._q_shape) and _ready(twist, (6,))):
+            x, rotation, q, twist = self._checked(x, rotation, q, object_twist)
+        out = self._kernel_step(x, rotation, q, twist)
+        if out[0] == 1:  # not finite: the check names the argument
+            self._checked(x, rotation, q, object_twist)
+        if out[0] == 2:  # not a rotation: its scale off first, so the fix cannot overflow
+            size = float(np.abs(rotation).max())
+            rotation = nearest_rotation(rotation / size if size > 2.0 else rotation)
+            out = self._kernel_step(x, rotation, q, twist)
+        _, region, r = out
+        r.flags.writeable = False  # and so every view of it
+        at = self._q_shape[0] + 6
+        gamma, eta, angle, epsilon, saturated = r[at + 6 :].tolist()
         return StepResult(
-            hand_twist=_frozen(twist),
-            finger_targets=_frozen(targets),
-            object_velocity=_frozen(np.array(flow)),
-            region=region,
+            hand_twist=r[:6],
+            finger_targets=r[6:at],
+            object_velocity=r[at : at + 3],
+            region=_REGIONS[region],
             gamma=gamma,
             eta=eta,
             angle=angle,
             closing=epsilon,
-            saturated=saturated,
-            free_axis=_frozen(rotation[:, 2].copy()) if p.object_symmetry == "axis" else None,
+            saturated=saturated > 0.0,
+            free_axis=r[at + 3 : at + 6] if self._symmetric else None,
+        )
+
+    def _kernel_step(self, x: FloatArray, rotation: FloatArray, q: FloatArray, twist: FloatArray) -> tuple[Any, ...]:
+        index, floats, sizes = self._constants
+        result: tuple[Any, ...] = kernel.step(index, floats, sizes, self._flow, q, x, rotation, twist)
+        return result
+
+    def _checked(
+        self, x: object, rotation: object, q: object, twist: object
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """The inputs as the kernel takes them; ``ValueError`` naming the first bad one."""
+        return (
+            np.ascontiguousarray(as_array("object_position", x, (3,))),
+            np.ascontiguousarray(as_array("object_rotation", rotation, (3, 3))),
+            np.ascontiguousarray(as_array("q_fingers", q, self._q_shape)),
+            self._no_twist if twist is None else np.ascontiguousarray(as_array("object_twist", twist, (6,))),
         )
 
     def angular_velocity(self, object_rotation: FloatArray) -> tuple[float, float, float]:
         """``ω`` [rad/s] of Eq. (20) in ``{H}``, before the speed limit: the axial vector of
         ``ᴴR_O (ᴴR_d)ᵀ G`` (``G`` the orientation gain), toward the nearest of the cylinder's
-        desired orientations with ``object_symmetry: axis``."""
+        desired orientations with ``object_symmetry: axis`` (:func:`fingerflow.kernel.angular_velocity`)."""
         p = self.params
-        if p.object_symmetry == "axis":
-            rd_g = nearest_desired_rotation(object_rotation, p.desired_rotation).T @ self._g
-        else:
-            rd_g = self._rd_g
-        (_, e01, e02), (e10, _, e12), (e20, e21, _) = (np.asarray(object_rotation) @ rd_g).tolist()
-        return 0.5 * (e21 - e12), 0.5 * (e02 - e20), 0.5 * (e10 - e01)
+        rotation = np.ascontiguousarray(object_rotation, dtype=np.float64)
+        result: tuple[float, float, float] = kernel.angular_velocity(
+            rotation, p.desired_rotation, self._g, p.object_symmetry == "axis"
+        )
+        return result
 
     def references(
         self,
         object_position: FloatArray,
         object_rotation: FloatArray,
-        object_flow: tuple[float, float, float] | FloatArray,
+        object_flow: FloatArray | tuple[float, float, float],
         object_twist: FloatArray | None = None,
-        angular: tuple[float, float, float] | None = None,
     ) -> tuple[FloatArray, bool, float, FloatArray]:
         """Hand and finger references for a given object flow ``f`` (Eq. (19)-(21), (32)-(33)):
-        ``(twist, saturated, ε, q_{f,r})`` with ``v = -f`` (``- ω × x``), ``ω`` of Eq. (20).
+        ``(twist, saturated, ε, q_{f,r})`` with ``v = -f`` (``- ω × x``), ``ω`` of Eq. (20)
+        (:func:`fingerflow.kernel.references`).
 
-        :meth:`step` calls it with the semi-tangent flow; a baseline (PBVS) with its own law.
-        Inputs are taken as already checked (``object_rotation`` a rotation); ``angular`` is
-        :meth:`angular_velocity`'s ``ω`` when the caller has it already.
+        :meth:`step` computes them with the semi-tangent flow; a baseline (PBVS) with its own
+        law. Inputs are taken as already checked (``object_rotation`` a rotation).
         """
         p = self.params
-        x1, x2, x3 = (float(v) for v in object_position)
-        w1, w2, w3 = self.angular_velocity(object_rotation) if angular is None else angular
-        v1, v2, v3 = -float(object_flow[0]), -float(object_flow[1]), -float(object_flow[2])
-        if p.compensate_rotation:  # v - ω × x
-            v1 -= w2 * x3 - w3 * x2
-            v2 -= w3 * x1 - w1 * x3
-            v3 -= w1 * x2 - w2 * x1
-        twist = np.array([v1, v2, v3, w1, w2, w3])
+        given = self._no_twist
         if object_twist is not None:
-            given = as_array("object_twist", object_twist, (6,))
-            twist += np.clip(given, -MAX_OBJECT_TWIST, MAX_OBJECT_TWIST)
-        # one factor for the whole twist keeps the object's relative motion along f_t
-        linear_norm = math.hypot(twist[0], twist[1], twist[2])
-        angular_norm = math.hypot(twist[3], twist[4], twist[5])
-        scale = min(1.0, p.max_linear_speed / max(linear_norm, 1e-300), p.max_angular_speed / max(angular_norm, 1e-300))
-        saturated = scale < 1.0
-        if saturated:
-            twist *= scale
-        e1, e2, e3 = x1, x2, x3 - p.flow.attractor_height
-        g1, g2, g3 = self._finger_gain
-        epsilon = math.exp(-(g1 * e1 * e1 + g2 * e2 * e2 + g3 * e3 * e3))  # Eq. (33)
-        return twist, saturated, epsilon, finger_targets(epsilon, p.hand_cage, p.power_grasp)
+            given = np.clip(as_array("object_twist", object_twist, (6,)), -MAX_OBJECT_TWIST, MAX_OBJECT_TWIST)
+        result: tuple[FloatArray, bool, float, FloatArray] = kernel.references(
+            np.asarray(object_position, dtype=np.float64), np.asarray(object_flow, dtype=np.float64),
+            self.angular_velocity(object_rotation), given, p.compensate_rotation, p.max_linear_speed,
+            p.max_angular_speed, p.flow.attractor_height, p.finger_gain, p.hand_cage, p.power_grasp,
+        )  # fmt: skip
+        return result

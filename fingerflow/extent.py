@@ -1,4 +1,5 @@
-"""The object's extent along its axis: a capsule instead of the centre's circle (Sec. 7, ours).
+"""The object's extent along its axis: a capsule instead of the centre's circle (Sec. 7, ours;
+computed by :func:`fingerflow.kernel.extent_flow`).
 
 Finger Flow sees the object as the circle of radius ``r_o`` about its centre in the centre's
 meridian plane (Assumption 1); a long cylinder's body reaches into the meridian planes of
@@ -42,12 +43,10 @@ import math
 
 import numpy as np
 
+from fingerflow import kernel
 from fingerflow._checks import FloatArray
-from fingerflow.hull import HandHull, rows_of
-
-# Sweeps of cyclic projection: two points in a crease settle within a few; each costs one dot
-# product per point in the skin.
-PROJECTION_PASSES = 8
+from fingerflow.hull import HandHull
+from fingerflow.kernel import PROJECTION_PASSES
 
 
 def axis_offsets(half_length: float, radius: float) -> FloatArray:
@@ -76,16 +75,9 @@ def extent_flow(
     ``b`` (margin ``δ``) [m], the hand turning at ``spin`` (3,) [rad/s]; returns it and the
     axis' smallest ``Γ`` (``inf`` without axis points)."""
     corrected, gamma = extent_flow_batch(
-        hull,
-        centre[None],
-        axis[None],
-        half_length,
-        np.asarray(flow)[None],
-        skin,
-        margin,
-        spins=None if spin is None else np.asarray(spin, dtype=float)[None],
-        compensated=compensated,
-    )
+        hull, np.asarray(centre)[None], np.asarray(axis)[None], half_length, np.asarray(flow)[None], skin, margin,
+        spins=None if spin is None else np.asarray(spin, dtype=float)[None], compensated=compensated,
+    )  # fmt: skip
     return corrected[0], float(gamma[0])
 
 
@@ -106,56 +98,10 @@ def extent_flow_batch(
     ``passes`` sweeps of cyclic projection over the points in the skin. ``spins`` (N, 3), the
     hand's angular velocity ``ω`` [rad/s] in ``{H}``, adds each point's drift ``d_j``
     (``-ω × (p_j - c)``, or ``-ω × p_j`` when ``v`` does not compensate the rotation)."""
-    f = np.array(flows, dtype=float)
-    n = len(f)
-    axial = axis_offsets(half_length, hull.object_radius)
-    if not axial.size:
-        return f, np.full(n, math.inf)
-    s = np.concatenate([[0.0], axial])  # the centre too: correcting for the ends must not push it in
-    centre = np.asarray(centres, dtype=float)
-    points = centre[:, None, :] + s[None, :, None] * np.asarray(axes, dtype=float)[:, None, :]
-    mer, prof, near = hull.nearest(points.reshape(-1, 3))
-    gammas = near.gamma.reshape(n, len(s))[:, 1:]
-    distance = (near.gamma - 1.0) / np.maximum(near.slope, 1e-12)
-    weight = np.clip((skin - distance) / max(skin - margin, 1e-12), 0.0, 1.0)
-    active = np.flatnonzero(weight > 0.0)  # flat indices of (object, point) in the skin
-    if active.size:
-        row = active // len(s)
-        normal = hull.surface_normal(rows_of(mer, active), rows_of(prof, active), rows_of(near, active))
-        drift = np.zeros((len(active), 3))
-        if spins is not None:
-            lever = points.reshape(-1, 3)[active] - (centre[row] if compensated else 0.0)
-            drift = -np.cross(np.asarray(spins, dtype=float)[row], lever)
-        rows, group = np.unique(row, return_inverse=True)
-        slot = active % len(s)  # each object's points, padded to (objects, points)
-        normals = np.zeros((len(rows), len(s), 3))
-        floors = np.full((len(rows), len(s)), -np.inf)
-        normals[group, slot] = normal
-        along = np.einsum("ij,ij->i", drift, normal)
-        floors[group, slot] = (1.0 - weight[active]) * np.minimum(
-            np.einsum("ij,ij->i", f[row], normal) + along, 0.0
-        ) - along
-        slots = np.unique(slot)
-
-        def project(g: FloatArray, lowest: float = -np.inf) -> FloatArray:
-            """Cyclic projection onto the half-spaces whose floor is above ``lowest``."""
-            floor = np.where(floors > lowest, floors, -np.inf)
-            for _ in range(passes):
-                moved = False
-                for j in slots:
-                    short = np.minimum(np.einsum("ij,ij->i", g, normals[:, j]) - floor[:, j], 0.0)
-                    if short.any():
-                        g = g - short[:, None] * normals[:, j]
-                        moved = True
-                if not moved:
-                    break
-            return g
-
-        speed = np.linalg.norm(f[rows], axis=1)
-        g = project(f[rows].copy())
-        norm = np.linalg.norm(g, axis=1)
-        scale = np.where(norm > 0.0, speed / np.where(norm > 0.0, norm, 1.0), 1.0)
-        # the rescaled flow back inside the half-spaces that ask for an outward motion (a
-        # spin pushing a point in): there rescaling may undo the projection
-        f[rows] = project(g * scale[:, None], lowest=0.0)
-    return f, gammas.min(axis=1)
+    c = np.ascontiguousarray(centres, dtype=np.float64)
+    rows = len(c)
+    spin = np.zeros((rows, 3)) if spins is None else np.ascontiguousarray(spins, dtype=np.float64)
+    return kernel.extent_batch(
+        hull.posed, c, np.ascontiguousarray(axes, dtype=np.float64), axis_offsets(half_length, hull.object_radius),
+        np.ascontiguousarray(flows, dtype=np.float64), float(skin), float(margin), spin, bool(compensated), int(passes),
+    )  # fmt: skip

@@ -2,55 +2,37 @@
 
 A :class:`HandHull` is posed for one finger configuration and one object radius. It answers
 ``contains`` (inside the extended solid ``D^f``), ``gamma`` (the metric of Eq. (B.15): 1 on
-the boundary ``D^b``, below 1 inside), ``normal`` (outward, unit) and ``mesh`` (triangles of
-the surface, for drawing). All point queries are vectorised over rows of an (N, 3) array
-given in the hand frame ``{H}`` [m].
+the boundary ``D^b``, below 1 inside), ``normal`` (outward, unit, ``∇Γ/|∇Γ|`` in 3-D with its
+azimuthal part), ``nearest`` (the nearest primitive and the runner-up), ``profile`` (the planar
+trees at given angles) and ``mesh`` (triangles of the surface, for drawing). Point queries take
+rows of an (N, 3) array in the hand frame ``{H}`` [m] and run :mod:`fingerflow.kernel`'s
+one-point functions in a parallel loop: the same code the controller runs for its one point.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
-from typing import TypeVar
 
 import numpy as np
 
 from fingerflow._checks import FloatArray, as_array
-from fingerflow.alpha_slope import alpha_slope
 from fingerflow.hull_params import HullParams
-from fingerflow.interpolation import interpolate, interpolate_slope
-from fingerflow.nearest import Nearest, nearest
-from fingerflow.profile import Feature, Profile, build_profile, inflation_factor, knot_joints
-
-_T = TypeVar("_T")
-
-
-def rows_of(value: _T, rows: np.ndarray) -> _T:
-    """Some rows of a dataclass of per-point arrays (nested dataclasses dropped)."""
-    fields = {f.name: getattr(value, f.name) for f in dataclasses.fields(value)}  # type: ignore[arg-type]
-    taken = {
-        k: (v[rows] if isinstance(v, np.ndarray) else None if dataclasses.is_dataclass(v) else v)
-        for k, v in fields.items()
-    }
-    return type(value)(**taken)
+from fingerflow.kernel import PosedHull, hull_batch, nearest_batch, profile_batch
+from fingerflow.profile import Profile, inflation_factor, knot_joints
 
 
 @dataclass(frozen=True)
-class MeridianPoints:
-    """Points in cylindrical coordinates: ``α`` [rad], ``ρ`` [m] from the axis, ``x3`` [m]."""
+class Nearest:
+    """Metric, outward normal in the meridian plane and slope ``|∇_z Γ|`` [1/m] of the nearest
+    primitive (arrays (N,)), and the same for the runner-up in ``second`` (whose own ``second``
+    is None)."""
 
-    alpha: FloatArray
-    rho: FloatArray
-    x3: FloatArray
-
-    @staticmethod
-    def of(points: FloatArray) -> MeridianPoints:
-        """Eq. (14): ``α = mod(atan2(x2, x1), 2π)``, ``z = (ρ, x3)``."""
-        return MeridianPoints(
-            alpha=np.mod(np.arctan2(points[:, 1], points[:, 0]), 2.0 * np.pi),
-            rho=np.hypot(points[:, 0], points[:, 1]),
-            x3=points[:, 2],
-        )
+    gamma: FloatArray
+    nx: FloatArray
+    ny: FloatArray
+    slope: FloatArray
+    feature: np.ndarray
+    second: Nearest | None = None
 
 
 class HandHull:
@@ -70,69 +52,41 @@ class HandHull:
         self.object_radius = float(object_radius)
         self.m = inflation_factor(params, self.object_radius)
         self.knot_joints = knot_joints(params, q)
-        self._knot_alpha = params.knot_alphas
-        self._knot_table = np.concatenate([self.knot_joints, params.knot_lengths], axis=1)
+        shape = (self.m, self.half_width, float(params.palm_radius), float(params.palm_height))
+        self.posed: PosedHull = (self.knot_joints, params.knot_lengths.astype(np.float64), params.knot_ext, shape)
 
     @property
     def half_width(self) -> float:
         """Extended half-thickness ``w = ½ m l_{w,0}`` [m]."""
         return 0.5 * self.m * self.params.thickness
 
-    def profile(self, alpha: FloatArray) -> Profile:
-        """Planar trees at the angles ``alpha`` (N,) [rad] (Eq. (A.8)-(A.15))."""
-        table = interpolate(alpha, self._knot_alpha, self._knot_table)
-        return build_profile(self.params, self.m, table[:, :3], table[:, 3:])
+    def profile(self, alpha: FloatArray, z_star: float = 0.0) -> Profile:
+        """Planar trees at the angles ``alpha`` (N,) [rad] (Eq. (A.8)-(A.15)), with the cone's
+        border ``s_1`` from ``z* = (0, z_star)`` (App. B.2)."""
+        angles = np.ascontiguousarray(np.atleast_1d(np.asarray(alpha, dtype=np.float64)))
+        rows = profile_batch(self.posed, angles, float(z_star))
+        return Profile.of_rows(rows, self.half_width, self.params.palm_radius, self.params.palm_height)
 
-    def nearest(self, points: FloatArray) -> tuple[MeridianPoints, Profile, Nearest]:
-        """Cylindrical coordinates, planar trees and nearest primitives of (N, 3) points."""
-        mer = MeridianPoints.of(points)
-        prof = self.profile(mer.alpha)
-        return mer, prof, nearest(prof, mer.rho, mer.x3)
+    def nearest(self, points: FloatArray) -> Nearest:
+        """The nearest primitive and the runner-up (App. B.4) at (N, 3) points."""
+        out = nearest_batch(self.posed, _rows(points))
+        second = Nearest(out[:, 5], out[:, 6], out[:, 7], out[:, 8], out[:, 9].astype(np.int64))
+        return Nearest(out[:, 0], out[:, 1], out[:, 2], out[:, 3], out[:, 4].astype(np.int64), second)
 
     def gamma(self, points: FloatArray) -> FloatArray:
         """``Γ`` of Eq. (B.15) at (N, 3) points: 1 on the boundary, < 1 inside."""
-        pts = as_array("points", points, (None, 3))
-        return self.nearest(pts)[2].gamma
+        result: FloatArray = hull_batch(self.posed, _rows(points), False)[:, 0]
+        return result
 
     def contains(self, points: FloatArray) -> np.ndarray:
         """True where a point lies strictly inside the extended solid ``D^f`` (Γ < 1)."""
         return self.gamma(points) < 1.0
 
     def normal(self, points: FloatArray) -> FloatArray:
-        """Outward unit normal (N, 3) in ``{H}``: ``∇Γ/|∇Γ|`` of the nearest primitive."""
-        pts = as_array("points", points, (None, 3))
-        mer, prof, near = self.nearest(pts)
-        return self.surface_normal(mer, prof, near)
-
-    def surface_normal(self, mer: MeridianPoints, prof: Profile, near: Nearest) -> FloatArray:
-        """``∇Γ/|∇Γ|`` (N, 3) in 3-D: the planar gradient plus its azimuthal part.
-
-        ``∇Γ = ∂Γ/∂ρ ê_ρ + (1/ρ) ∂Γ/∂α ê_α + ∂Γ/∂x3 ê_3``; the profile changes with ``α``
-        (Eq. (A.8)-(A.9)), so a point that moves in ``α`` sees the hull's slope in ``α``. The
-        ``α``-derivative is that of the nearest primitive's ``Γ_i`` at fixed ``(ρ, x3)``
-        (:func:`fingerflow.alpha_slope.alpha_slope`; the interpolation is C¹ in ``α``).
-        """
-        azimuthal = np.zeros_like(mer.rho)
-        rows = np.flatnonzero(near.feature > Feature.JOINT_0)
-        if rows.size:
-            slope = interpolate_slope(mer.alpha[rows], self._knot_alpha, self._knot_table)
-            posed = rows_of(prof, rows)
-            gamma_slope = alpha_slope(
-                posed, slope[:, :3], slope[:, 3:], self.m, mer.rho[rows], mer.x3[rows], near.feature[rows]
-            )
-            azimuthal[rows] = gamma_slope / np.maximum(mer.rho[rows], 1e-9)
-        ca, sa = np.cos(mer.alpha), np.sin(mer.alpha)
-        radial = near.slope * near.nx
-        gx = radial * ca - azimuthal * sa
-        gy = radial * sa + azimuthal * ca
-        gz = near.slope * near.ny
-        norm = np.sqrt(gx * gx + gy * gy + gz * gz)
-        flat = norm <= 0.0
-        norm = np.where(flat, 1.0, norm)
-        nx = np.where(flat, near.nx * ca, gx / norm)
-        ny = np.where(flat, near.nx * sa, gy / norm)
-        nz = np.where(flat, near.ny, gz / norm)
-        return np.stack([nx, ny, nz], axis=1)
+        """Outward unit normal (N, 3) in ``{H}``: ``∇Γ/|∇Γ|`` of the nearest primitive, with the
+        part along ``ê_α`` where the profile changes with ``α`` (:func:`fingerflow.kernel.surface_normal`)."""
+        result: FloatArray = hull_batch(self.posed, _rows(points), True)[:, 1:]
+        return result
 
     def outline(self, alpha: float, samples: int = 12) -> FloatArray:
         """Closed boundary polyline (M, 2) of the planar hull at ``alpha``, as ``(ρ, x3)``.
@@ -185,6 +139,11 @@ class HandHull:
             [np.stack([a, b, a + 1], axis=-1).reshape(-1, 3), np.stack([a + 1, b, b + 1], axis=-1).reshape(-1, 3)]
         )
         return vertices, tri
+
+
+def _rows(points: FloatArray) -> FloatArray:
+    """(N, 3) finite points as a contiguous float array (the kernels' input)."""
+    return np.ascontiguousarray(as_array("points", points, (None, 3)))
 
 
 def _intersect(

@@ -120,6 +120,22 @@ class HullParams:
     def knot_lengths(self) -> np.ndarray:
         return np.array([k.lengths for k in self.knots])
 
+    @property
+    def knot_index(self) -> np.ndarray:
+        """Each knot's finger-joint indices (K, 3); -1 for a knot without a finger."""
+        return np.array([k.joints if k.joints is not None else (-1, -1, -1) for k in self.knots], dtype=np.int64)
+
+    @property
+    def knot_offsets(self) -> np.ndarray:
+        """Each knot's joint offsets (K, 3) [rad]."""
+        return np.array([k.offsets for k in self.knots], dtype=np.float64)
+
+    @property
+    def knot_ext(self) -> np.ndarray:
+        """The knot angles with the first repeated at ``+2π`` (K + 1,) [rad]."""
+        alphas = self.knot_alphas
+        return np.append(alphas, alphas[0] + 2.0 * np.pi).astype(np.float64)
+
 
 def _knot(data: Any, where: str, n_joints: int) -> Knot:
     fields = Fields(data, where)

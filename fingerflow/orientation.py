@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from fingerflow import kernel
 from fingerflow._checks import FloatArray
 
 
@@ -43,15 +44,15 @@ def rotation_vector(rotation: FloatArray) -> FloatArray:
 
 
 def orientation_regulator(object_rotation: FloatArray, desired_rotation: FloatArray, g: FloatArray) -> FloatArray:
-    """Hand angular velocity ``ω_r = vee(asym(ᴴR_{o,d} G))`` [rad/s] in ``{H}``, Eq. (20).
+    """Hand angular velocity ``ω_r = vee(asym(ᴴR_{o,d} G))`` [rad/s] in ``{H}``, Eq. (20)
+    (:func:`fingerflow.kernel.angular_velocity`).
 
     ``ᴴR_{o,d} = ᴴR_O (ᴴR_d)ᵀ`` is the rotation from the hand to the hand pose that holds the
     object at its desired orientation ``ᴴR_d`` (footnote 5), ``asym(M) = ½ (M - Mᵀ)``. For
     ``K = k I`` this is ``ω = ½ k sin θ u`` for an error of angle ``θ`` about ``u``; the object's
     orientation in ``{H}`` then obeys ``d/dt ᴴR_O = -[ω]× ᴴR_O`` and converges to ``ᴴR_d``.
     """
-    error = object_rotation @ desired_rotation.T @ g
-    return 0.5 * np.array([error[2, 1] - error[1, 2], error[0, 2] - error[2, 0], error[1, 0] - error[0, 1]])
+    return np.array(kernel.angular_velocity(_matrix(object_rotation), _matrix(desired_rotation), _matrix(g), False))
 
 
 SYMMETRIES = ("none", "axis")
@@ -59,16 +60,11 @@ SYMMETRIES = ("none", "axis")
 
 def nearest_desired_rotation(object_rotation: FloatArray, desired_rotation: FloatArray) -> FloatArray:
     """``ᴴR_d R_z(φ*)``: of the desired orientations of an object symmetric about its own
-    ``z`` axis (a cylinder, Assumption 1), the one nearest to ``ᴴR_O``.
-
-    With ``M = ᴴR_dᵀ ᴴR_O`` the error angle of ``ᴴR_O (ᴴR_d R_z(φ))ᵀ`` is smallest where
-    ``tr(M R_z(-φ)) = (M₀₀ + M₁₁) cos φ + (M₁₀ - M₀₁) sin φ + M₂₂`` is largest, at
-    ``φ* = atan2(M₁₀ - M₀₁, M₀₀ + M₁₁)``. The regulator of Eq. (20) toward it then only tilts
-    the object's axis onto the desired one and never turns the hand about that axis (ours).
-    """
-    m = desired_rotation.T @ object_rotation
-    phi = float(np.arctan2(m[1, 0] - m[0, 1], m[0, 0] + m[1, 1]))
-    c, s = np.cos(phi), np.sin(phi)
-    spin = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    result: FloatArray = desired_rotation @ spin
+    ``z`` axis (a cylinder, Assumption 1), the one nearest to ``ᴴR_O``
+    (:func:`fingerflow.kernel.nearest_desired_rotation`, which gives the equation)."""
+    result: FloatArray = kernel.nearest_desired_rotation(_matrix(object_rotation), _matrix(desired_rotation))
     return result
+
+
+def _matrix(value: FloatArray) -> FloatArray:
+    return np.ascontiguousarray(value, dtype=np.float64)

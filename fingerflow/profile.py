@@ -15,7 +15,8 @@ each joint and the fingertip ellipse of Eq. (A.15), semi-axes ``½ m l̂_3`` and
     palm slab, disc p_0, link-1 slab, disc p_1, link-2 slab, disc p_2,
     link-3 slab (p_2 to p_{c,3}), tip ellipse (beyond p_{c,3})
 
-Every function here is vectorised: one profile per row.
+The equations are computed by :func:`fingerflow.kernel.profile`, one angle at a time;
+:class:`Profile` holds the result for many angles.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ import numpy as np
 
 from fingerflow._checks import FloatArray
 from fingerflow.hull_params import HullParams
+from fingerflow.kernel import posed_joints
 
 
 class Feature(IntEnum):
@@ -44,35 +46,32 @@ class Feature(IntEnum):
 
 def knot_joints(params: HullParams, q_fingers: FloatArray) -> FloatArray:
     """Estimated joints at each knot, ``q̂^k = q[joints] + offsets`` (K, 3), bounded to
-    ``[q_min, q_max]`` (App. A.2; the offsets are ours, zero for the paper's hand)."""
-    values = np.full((len(params.knots), 3), params.joint_min)
-    for k, knot in enumerate(params.knots):
-        if knot.joints is not None:
-            values[k] = q_fingers[list(knot.joints)] + np.asarray(knot.offsets)
-    bounded: FloatArray = np.clip(values, params.joint_min, params.joint_max)
-    return bounded
+    ``[q_min, q_max]`` (App. A.2; the offsets are ours, zero for the paper's hand):
+    :func:`fingerflow.kernel.posed_joints`."""
+    q = np.asarray(q_fingers, dtype=np.float64)
+    return posed_joints(params.knot_index, params.knot_offsets, q, params.joint_min, params.joint_max)
 
 
 @dataclass(frozen=True)
 class Profile:
-    """Posed planar trees, one per row (all arrays (N,) unless noted).
+    """Posed planar trees at N angles (all arrays (N,) unless noted), with the cone's border.
 
     Attributes:
         half_width: ``w = ½ m l_{w,0}`` [m] (scalar).
         palm_radius, palm_height: ``p_0 = (palm_radius, palm_height)`` [m] (scalars).
-        joints: ``q̂`` (N, 3) [rad]; lengths: ``l̂`` (N, 3) [m].
         px, py: joint positions ``p_0, p_1, p_2`` (N, 3) [m].
         ux, uy: unit directions of links 1..3 (N, 3).
         link: lengths of the link-1, link-2 and link-3 slabs (N, 3) [m].
         tip_x, tip_y: centre ``p_{c,3}`` of the tip ellipse [m]; tip_a: its semi-axis along
             link 3, ``½ m l̂_3`` [m] (the other semi-axis is ``w``).
+        d1x, d1y: the direction ``d_1`` of ``s_1`` from ``x*`` (App. B.2).
+        ptx, pty: the tangent point ``p_t`` [m] (NaN where ``s_1`` touches nothing);
+        touches: where ``s_1`` touches the hull.
     """
 
     half_width: float
     palm_radius: float
     palm_height: float
-    joints: FloatArray
-    lengths: FloatArray
     px: FloatArray
     py: FloatArray
     ux: FloatArray
@@ -81,40 +80,23 @@ class Profile:
     tip_x: FloatArray
     tip_y: FloatArray
     tip_a: FloatArray
+    d1x: FloatArray
+    d1y: FloatArray
+    ptx: FloatArray
+    pty: FloatArray
+    touches: np.ndarray
+
+    @staticmethod
+    def of_rows(rows: FloatArray, half_width: float, palm_radius: float, palm_height: float) -> Profile:
+        """From :func:`fingerflow.kernel.profile_batch`'s (N, 23) rows."""
+        return Profile(
+            half_width=half_width, palm_radius=palm_radius, palm_height=palm_height,
+            px=rows[:, 0:6:2], py=rows[:, 1:6:2], ux=rows[:, 6:12:2], uy=rows[:, 7:12:2], link=rows[:, 12:15],
+            tip_x=rows[:, 15], tip_y=rows[:, 16], tip_a=rows[:, 17], d1x=rows[:, 18], d1y=rows[:, 19],
+            ptx=rows[:, 20], pty=rows[:, 21], touches=rows[:, 22] > 0.5,
+        )  # fmt: skip
 
 
 def inflation_factor(params: HullParams, object_radius: float) -> float:
     """``m`` of Eq. (A.13), generalised: ``m = (l_{w,0} + 2 κ r_o) / l_{w,0}`` (κ = ½ is the paper's)."""
     return (params.thickness + 2.0 * params.inflation * object_radius) / params.thickness
-
-
-def build_profile(params: HullParams, m: float, joints: FloatArray, lengths: FloatArray) -> Profile:
-    """Forward kinematics of the planar tree, Eq. (A.10)-(A.15), for (N, 3) joints and lengths."""
-    theta = np.cumsum(joints, axis=1)
-    ux, uy = np.cos(theta), np.sin(theta)
-    a = lengths.copy()
-    a[:, 2] *= 0.5 * (m + 1.0)
-    px = np.empty_like(a)
-    py = np.empty_like(a)
-    px[:, 0] = params.palm_radius
-    py[:, 0] = params.palm_height
-    px[:, 1] = px[:, 0] + a[:, 0] * ux[:, 0]
-    py[:, 1] = py[:, 0] + a[:, 0] * uy[:, 0]
-    px[:, 2] = px[:, 1] + a[:, 1] * ux[:, 1]
-    py[:, 2] = py[:, 1] + a[:, 1] * uy[:, 1]
-    link = np.stack([a[:, 0], a[:, 1], 0.5 * a[:, 2]], axis=1)
-    return Profile(
-        half_width=0.5 * m * params.thickness,
-        palm_radius=params.palm_radius,
-        palm_height=params.palm_height,
-        joints=joints,
-        lengths=lengths,
-        px=px,
-        py=py,
-        ux=ux,
-        uy=uy,
-        link=link,
-        tip_x=px[:, 2] + link[:, 2] * ux[:, 2],
-        tip_y=py[:, 2] + link[:, 2] * uy[:, 2],
-        tip_a=0.5 * m * lengths[:, 2],
-    )

@@ -1,9 +1,10 @@
-"""The state-dependent transition ``η(Γ)`` of Eq. (B.14)."""
+"""The state-dependent transition ``η(Γ)`` of Eq. (B.14) (computed by :func:`fingerflow.kernel.eta`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from fingerflow import kernel
 from fingerflow._checks import FloatArray
 
 ETA_FORMS = ("renormalised", "paper")
@@ -21,11 +22,10 @@ def transition(gamma: FloatArray, sigma1: float, gamma0: float, form: str = "ren
         sigma1: reactive rate ``σ_1``. gamma0: distance margin ``Γ_0``.
         form: ``"renormalised"`` or ``"paper"``.
     """
-    eta = 0.5 * (1.0 - np.tanh(sigma1 * (gamma - gamma0)))
-    if form == "paper":
-        return eta
-    if form != "renormalised":
+    if form not in ETA_FORMS:
         raise ValueError(f"form must be one of {list(ETA_FORMS)}, got {form!r}")
-    at_boundary = 0.5 * (1.0 - np.tanh(sigma1 * (1.0 - gamma0)))
-    result: FloatArray = np.minimum(1.0, eta / at_boundary)
+    g = np.asarray(gamma, dtype=np.float64)
+    renormalised = form == "renormalised"
+    values = [kernel.eta(float(v), float(sigma1), float(gamma0), renormalised) for v in g.ravel()]
+    result: FloatArray = np.array(values, dtype=np.float64).reshape(g.shape)
     return result

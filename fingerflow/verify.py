@@ -15,7 +15,6 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow.cone import cone_direction
 from fingerflow.controller import FingerFlow
 from fingerflow.extent import axis_offsets, extent_flow_batch
 from fingerflow.flow import semi_tangent_flow
@@ -249,7 +248,7 @@ def seam_jumps(
     clearance = 1e-3 + ff.params.flow.barrier
 
     def clear(points: FloatArray) -> np.ndarray:
-        near = hull.nearest(points)[2]
+        near = hull.nearest(points)
         result: np.ndarray = (near.gamma - 1.0) / np.maximum(near.slope, 1e-12) > clearance
         return result
 
@@ -257,8 +256,8 @@ def seam_jumps(
 
     # s_1: the half-line from z* along d_1
     alpha = rng.uniform(0.0, 2.0 * np.pi, samples)
-    prof = hull.profile(alpha)
-    d1x, d1y = cone_direction(prof, z_star)
+    prof = hull.profile(alpha, z_star)
+    d1x, d1y = prof.d1x, prof.d1y
     s = rng.uniform(1e-3, 0.5, samples)
     zx, zy = s * d1x, z_star + s * d1y
     nx, ny = d1y, -d1x  # points into R_1

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fingerflow.hull import HandHull
+from fingerflow.hull import HandHull, Nearest
 from fingerflow.profile import Profile
 
 
@@ -51,7 +51,7 @@ def boundary_points(hull: HandHull, count: int, rng: np.random.Generator) -> np.
 
 def primitive_gamma(profile: Profile, zx: np.ndarray, zy: np.ndarray, feature: np.ndarray) -> np.ndarray:
     """``Γ_i(z)`` of one given primitive per row (Eq. (B.15)), its validity window ignored:
-    the oracle for the finite differences that check :func:`fingerflow.alpha_slope.alpha_slope`."""
+    the oracle for the finite differences that check :func:`fingerflow.kernel.alpha_slope`."""
     inv_w2 = 1.0 / (profile.half_width * profile.half_width)
     d = profile.palm_height - zy
     result = d * d * inv_w2
@@ -70,3 +70,8 @@ def primitive_gamma(profile: Profile, zx: np.ndarray, zy: np.ndarray, feature: n
     tip = s * s / (profile.tip_a * profile.tip_a) + h * h * inv_w2
     out: np.ndarray = np.where(feature == 7, tip, result)
     return out
+
+
+def planar_nearest(hull: HandHull, alpha: np.ndarray, z1: np.ndarray, z2: np.ndarray) -> Nearest:
+    """The nearest primitive at the planar points ``(z1 ≥ 0, z2)`` of the half-planes ``alpha``."""
+    return hull.nearest(np.stack([z1 * np.cos(alpha), z1 * np.sin(alpha), z2], axis=1))

@@ -117,12 +117,11 @@ def test_no_nan_or_unbounded_output_over_random_inputs(ff: FingerFlow, rng: np.r
     pts[kind == 3] = rng.uniform(-0.12, 0.12, ((kind == 3).sum(), 3))  # in and around the hull
     pts[kind == 4] = np.round(pts[kind == 4], 2)  # lattice points: exact joints, knots, zeros
     # on s_1: z* + s d1 on random planes
-    from fingerflow.cone import cone_direction
-
     sel = kind == 5
     q = cage + 0.5 * rng.random(20) * (power - cage)
     alpha = rng.uniform(0, 2 * np.pi, sel.sum())
-    d1x, d1y = cone_direction(ff.hull(q).profile(alpha), 0.02)
+    prof = ff.hull(q).profile(alpha, 0.02)
+    d1x, d1y = prof.d1x, prof.d1y
     s = rng.uniform(0, 0.5, sel.sum())
     pts[sel] = np.stack([s * d1x * np.cos(alpha), s * d1x * np.sin(alpha), 0.02 + s * d1y], axis=1)
     for chunk in np.array_split(np.arange(n), 5):
@@ -200,7 +199,7 @@ def test_with_changes_keeps_good_values_as_floats() -> None:
 def test_a_far_object_gives_a_finite_bounded_twist_toward_it(ff: FingerFlow) -> None:
     """Issue 16, item 6: |x| >= 3e152 made Γ overflow and the twist NaN."""
     q = ff.params.hand_cage
-    from fingerflow.controller import FAR_DISTANCE
+    from fingerflow.kernel import FAR_DISTANCE
 
     near = ff.step(np.array([0.6, 0.8, 0.0]) * FAR_DISTANCE, np.eye(3), q)
     for distance in (3e152, 1e300, 1.7e308):

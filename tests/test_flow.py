@@ -17,15 +17,13 @@ def test_flow_is_tangent_on_the_boundary(ff: FingerFlow, rng: np.random.Generato
     """|n·f| ≤ 1e-9 |f| on the boundary, except within 0.1 mm of the tangent point p_t, where
     with a_1 > a_3 tangency and continuity across s_1 cannot both hold (β = d_s/(d_s + d_h)
     meets 0/0 there, and the residue grows as the inverse square of the distance to p_t)."""
-    from fingerflow.cone import tangent_point
-
     checked = {Region.PALMAR: 0, Region.DORSAL: 0}
     for q in _configs(ff, rng):
         hull = ff.hull(q)
         pts = boundary_points(hull, 4000, rng)
-        mer, prof, _ = hull.nearest(pts)
-        ptx, pty, _ = tangent_point(prof, ff.params.flow.attractor_height)
-        pts = pts[~(np.hypot(mer.rho - ptx, mer.x3 - pty) < 1e-4)]
+        prof = hull.profile(np.arctan2(pts[:, 1], pts[:, 0]), ff.params.flow.attractor_height)
+        rho = np.hypot(pts[:, 0], pts[:, 1])
+        pts = pts[~(np.hypot(rho - prof.ptx, pts[:, 2] - prof.pty) < 1e-4)]
         field = semi_tangent_flow(hull, pts, ff.params.flow)
         normal = hull.normal(pts)
         f = field.velocity
@@ -111,7 +109,7 @@ def test_dorsal_flow_on_the_static_plane_is_eq_11(ff: FingerFlow, rng: np.random
     q = ff.params.hand_cage
     hull = ff.hull(q)
     pts = np.stack([rng.uniform(-0.4, 0.4, 3000), np.zeros(3000), rng.uniform(-0.45, -1e-4, 3000)], axis=1)
-    near = hull.nearest(pts)[2]
+    near = hull.nearest(pts)
     assert near.second is not None
     skin = ff.params.flow.barrier  # outside the skin of the nearest primitive and the runner-up
     pts = pts[((near.gamma - 1) / near.slope > skin) & ((near.second.gamma - 1) / near.second.slope > skin)]
@@ -159,16 +157,21 @@ def _paper_tip(ff: FingerFlow, a3: float) -> FingerFlow:
 def test_virtual_ellipse_is_the_fingertip_when_a1_equals_a3(ff: FingerFlow, rng: np.random.Generator) -> None:
     """App. B.3 case (I): with a_1 = a_3 the virtual ellipse through a point of the fingertip's
     region R_t on the boundary is the fingertip itself."""
-    from fingerflow.cone import cone_direction
+    from fingerflow import kernel
     from fingerflow.profile import Feature
-    from fingerflow.virtual_ellipse import virtual_ellipse_normal
 
     hull = ff.hull(ff.params.hand_cage)
     pts = boundary_points(hull, 4000, rng)
-    mer, prof, near = hull.nearest(pts)
-    d1x, d1y = cone_direction(prof, ff.params.flow.attractor_height)
-    vx, vy, in_tip = virtual_ellipse_normal(prof, mer.rho, mer.x3, ff.params.flow.attractor_height, d1x, d1y, 5.0, 5.0)
-    tip = (near.feature == Feature.TIP) & in_tip & (mer.x3 >= 0)
+    near = hull.nearest(pts)
+    z_star = ff.params.flow.attractor_height
+    vx, vy, in_tip = np.zeros(len(pts)), np.zeros(len(pts)), np.zeros(len(pts), dtype=bool)
+    for i, (x1, x2, x3) in enumerate(pts):
+        prof = kernel.profile(*hull.posed, float(np.arctan2(x2, x1)))
+        d1x, d1y = kernel.cone_direction(hull.posed[3], prof, z_star)
+        vx[i], vy[i], in_tip[i] = kernel.virtual_ellipse_normal(
+            hull.posed[3], prof, float(np.hypot(x1, x2)), float(x3), z_star, d1x, d1y, 5.0, 5.0
+        )
+    tip = (near.feature == Feature.TIP) & in_tip & (pts[:, 2] >= 0)
     assert tip.sum() > 100
     assert np.allclose(vx[tip], near.nx[tip], atol=1e-9) and np.allclose(vy[tip], near.ny[tip], atol=1e-9)
 

@@ -76,7 +76,6 @@ def test_with_changes_validates_again() -> None:
 
 def test_knot_offsets_shift_the_estimated_joints(tmp_path: Path) -> None:
     """q̂ = q[joints] + offsets, then bounded (for hands whose joint zero is not along the palm)."""
-    from fingerflow.point import PointHull
     from fingerflow.profile import knot_joints
 
     data = _base()
@@ -86,6 +85,4 @@ def test_knot_offsets_shift_the_estimated_joints(tmp_path: Path) -> None:
     q = np.full(20, 0.4)
     diff = knot_joints(shifted, q) - knot_joints(plain, q)
     assert np.allclose(diff[5], [0.3, -0.05, 0.0]) and np.all(diff[[0, 1, 2, 3, 4, 6, 7]] == 0.0)
-    # the float path of the one-point step applies them too
-    point = PointHull(shifted, q.tolist(), 0.025)
-    assert point._q[5] == pytest.approx((0.7, 0.35, 0.4))
+    assert knot_joints(shifted, q)[5] == pytest.approx((0.7, 0.35, 0.4))

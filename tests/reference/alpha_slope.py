@@ -1,13 +1,11 @@
-"""The derivative in ``α`` of a posed profile (for the hull's normal off the meridian plane),
-checked by finite differences in the tests. Vectorised.
-"""
+"""Version 0.3.0's alpha slope, vectorised (the oracle of tests/test_kernel.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow.profile import Profile
+from tests.reference.profile import Profile
 
 
 def alpha_slope(

@@ -1,13 +1,11 @@
-"""The paper's virtual ellipse on the fingertip (App. B.3), which makes the flow continuous
-across ``s_1`` (``s1_continuity: virtual_ellipse``). Vectorised.
-"""
+"""Version 0.3.0's virtual ellipse, vectorised (the oracle of tests/test_kernel.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow.profile import Profile
+from tests.reference.profile import Profile
 
 
 def virtual_ellipse_normal(

@@ -1,13 +1,11 @@
-"""The cone ``D_0`` above the palm: the direction ``d_1`` of its border ``s_1`` from ``z*`` and
-the tangent point ``p_t`` where ``s_1`` touches the profile (App. B.2). Vectorised.
-"""
+"""Version 0.3.0's cone, vectorised (the oracle of tests/test_kernel.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow.profile import Profile
+from tests.reference.profile import Profile
 
 
 def cone_direction(profile: Profile, z_star: float) -> tuple[FloatArray, FloatArray]:

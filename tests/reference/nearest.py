@@ -1,36 +1,16 @@
-"""The metric ``Γ`` of a profile's primitives and the one nearest a point (App. B.4).
-
-Each primitive ``i`` has the metric of Eq. (B.15): ``Γ_i = (d_i / w)²`` for slabs (``d_i`` the
-distance to the link line) and discs (distance to the joint), ``(z - p_{c,3})ᵀ Q_t (z - p_{c,3})``
-for the tip. ``Γ = min_i Γ_i`` is 1 on the boundary, below 1 inside. Every function here
-is vectorised: one profile and one point per row.
-"""
+"""Version 0.3.0's nearest, vectorised (the oracle of tests/test_kernel.py)."""
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 
 from fingerflow._checks import FloatArray
-from fingerflow.profile import Profile
+from fingerflow.hull import Nearest
+from tests.reference.profile import Profile
 
 # Neighbouring primitives agree on their shared perpendicular (same Γ, same normal); letting
 # them overlap by a rounding error keeps points exactly on it from falling between both.
 OVERLAP = 1e-9
-
-
-@dataclass(frozen=True)
-class Nearest:
-    """Metric, outward normal and slope ``|∇_z Γ|`` [1/m] of the nearest primitive (arrays (N,)),
-    and the same for the runner-up in ``second`` (whose own ``second`` is None)."""
-
-    gamma: FloatArray
-    nx: FloatArray
-    ny: FloatArray
-    slope: FloatArray
-    feature: np.ndarray
-    second: Nearest | None = None
 
 
 def nearest(profile: Profile, zx: FloatArray, zy: FloatArray) -> Nearest:

@@ -1,7 +1,4 @@
-"""Interpolation of the hull's knots in the angle ``α`` (App. A.2): a cubic Hermite with zero
-end slopes between neighbouring knots, Eq. (A.8)-(A.9) as docs/errata.md reads them, and its
-derivative in ``α``. Every function here is vectorised.
-"""
+"""Version 0.3.0's interpolation, vectorised (the oracle of tests/test_kernel.py)."""
 
 from __future__ import annotations
 
