@@ -6,10 +6,11 @@ import numpy as np
 
 from fingerflow._checks import FloatArray
 from fingerflow.flow import FlowField, FlowParams, Region
+from fingerflow.hull import Nearest
+from fingerflow.profile import Feature
 from tests.reference.cone import cone_direction
 from tests.reference.hull import HandHull, MeridianPoints, rows_of
-from tests.reference.nearest import Nearest
-from tests.reference.profile import Feature, Profile
+from tests.reference.profile import Profile
 from tests.reference.transition import transition
 from tests.reference.virtual_ellipse import virtual_ellipse_normal
 

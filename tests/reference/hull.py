@@ -9,11 +9,13 @@ from typing import TypeVar
 import numpy as np
 
 from fingerflow._checks import FloatArray, as_array
+from fingerflow.hull import Nearest
 from fingerflow.hull_params import HullParams
+from fingerflow.profile import Feature, inflation_factor
 from tests.reference.alpha_slope import alpha_slope
 from tests.reference.interpolation import interpolate, interpolate_slope
-from tests.reference.nearest import Nearest, nearest
-from tests.reference.profile import Feature, Profile, build_profile, inflation_factor, knot_joints
+from tests.reference.nearest import nearest
+from tests.reference.profile import Profile, build_profile, knot_joints
 
 _T = TypeVar("_T")
 

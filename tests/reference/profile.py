@@ -8,7 +8,6 @@ import numpy as np
 
 from fingerflow._checks import FloatArray
 from fingerflow.hull_params import HullParams
-from fingerflow.profile import Feature, inflation_factor  # noqa: F401 (the reference's names)
 
 
 def knot_joints(params: HullParams, q_fingers: FloatArray) -> FloatArray:
