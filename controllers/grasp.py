@@ -36,7 +36,7 @@ class GraspConfirmation:
     def update(self, t: float, torques: FloatArray) -> bool:
         """``True`` once the condition has held for more than ``hold_time`` up to ``t`` [s]."""
         tau = np.asarray(torques, dtype=np.float64)
-        self.engaged = int(np.count_nonzero(np.abs(np.nan_to_num(tau)) >= self.torque_min))
+        self.engaged = int(np.count_nonzero(np.abs(tau) >= self.torque_min))  # NaN never counts
         if self.engaged < self.joints_min:
             if self.since is not None and t - self._held_at > self.break_time:
                 self.since = None

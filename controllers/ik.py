@@ -25,7 +25,7 @@ if it makes more progress along ``v`` (mode ``soft``: the hand slides along the 
 the solver fails, the command is damped least squares scaled into the limits (``fallback``).
 :meth:`DifferentialIK.solve` never raises: bad input (anything but finite real numbers of the
 right shape) gives a zero command (``bad_input``); finite inputs of any magnitude are scaled
-into ``MAX_LINEAR``, ``MAX_ANGULAR``, ``MAX_POINT_DISTANCE`` first; the command always lies in
+into ``ik_kernel.MAX_LINEAR``, ``MAX_ANGULAR``, ``MAX_POINT_DISTANCE`` first; the command always lies in
 the joint limits' box; every mode is counted in :attr:`DifferentialIK.counts`.
 """
 
@@ -38,21 +38,16 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
+from fingerflow.controllers import ik_kernel
 from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams
 from fingerflow.controllers.qp import QPSolver, make_solver
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 
-from fingerflow._checks import FloatArray, as_array
+from fingerflow._checks import FloatArray, as_array, ready
 
 TRANSLATION_WEIGHT = 1e3  # w_t of the soft QP
-# Inputs beyond any arm's reach are scaled down in their direction before the QP, so that its
-# numbers stay well conditioned for any finite input: twists above these norms [m/s], [rad/s]
-# (far beyond any joint's velocity limit, so the command is the same), a point farther [m].
-MAX_LINEAR = 100.0
-MAX_ANGULAR = 100.0
-MAX_POINT_DISTANCE = 100.0
-_SQRT3 = math.sqrt(3.0)
 SCALE_WEIGHT = 1e4  # w_s: the translation's scale s outweighs any orientation or posture cost
+_MODES = {ik_kernel.EXACT: "exact", ik_kernel.LIMITED: "limited", ik_kernel.SCALED: "scaled"}
 
 
 @dataclass(frozen=True)
@@ -101,6 +96,7 @@ class ArmModel:
         self.frame = int(self.model.getFrameId(link))
         order = [self.model.joints[self.model.getJointId(n)].idx_q for n in self.active]
         self._order = np.array(order)
+        self._in_order = bool(np.array_equal(self._order, np.arange(len(order))))
         self.n = len(self.active)
         lim = robot.limits()
         index = [spec.full_joints.index(n) for n in self.active]
@@ -127,67 +123,36 @@ class ArmModel:
 
     def jacobian(self, q: FloatArray) -> FloatArray:
         """``J`` (6, n) of the frame in its own axes (``LOCAL``), columns in ``active`` order."""
+        if self._in_order:
+            jac: FloatArray = pin.computeFrameJacobian(self.model, self.data, q, self.frame, pin.LOCAL)
+            return jac
         jac = pin.computeFrameJacobian(self.model, self.data, self.model_configuration(q), self.frame, pin.LOCAL)
         out: FloatArray = jac[:, self._order]
         return out
 
 
-Box = tuple[FloatArray, FloatArray, FloatArray, FloatArray]  # -q̇_max, q̇_max, q_min + m, q_max - m
-
-
-def limit_box(arm: ArmModel, params: IKParams) -> Box:
+def limit_box(arm: ArmModel, params: IKParams) -> FloatArray:
+    """``[-q̇_max, q̇_max, q_min + m, q_max - m]`` (4, n): the joint box the IK keeps."""
     vmax = arm.velocity_limit * params.velocity_scale
-    return -vmax, vmax, arm.lower + params.limit_margin, arm.upper - params.limit_margin
-
-
-def bounds_into(box: Box, q: FloatArray, rate: float, lower: FloatArray, upper: FloatArray) -> None:
-    """Box on ``q̇`` at ``q``, written into ``lower``, ``upper``: the position limits (with the
-    margin) over one period ``1/rate`` and the velocity limits. It always holds 0: a joint
-    inside the margin may stay but not go deeper."""
-    vmin, vmax, low, high = box
-    np.maximum(vmin, np.minimum(0.0, (low - q) * rate), out=lower)
-    np.minimum(vmax, np.maximum(0.0, (high - q) * rate), out=upper)
+    return np.ascontiguousarray([-vmax, vmax, arm.lower + params.limit_margin, arm.upper - params.limit_margin])
 
 
 def velocity_bounds(
     arm: ArmModel, q: FloatArray, params: IKParams, rate_hz: float = CONTROL_RATE_HZ
 ) -> tuple[FloatArray, FloatArray]:
-    """The box on ``q̇`` at ``q`` for a command held one period ``1/rate_hz`` [s] (see
-    :func:`bounds_into`)."""
+    """The box on ``q̇`` at ``q`` for a command held one period ``1/rate_hz`` [s]: the position
+    limits (with the margin) over that period and the velocity limits. It always holds 0: a
+    joint inside the margin may stay but not go deeper (:func:`fingerflow.controllers.ik_kernel.joint_box`)."""
     lower, upper = np.empty(arm.n), np.empty(arm.n)
-    bounds_into(limit_box(arm, params), q, rate_hz, lower, upper)
+    q = np.ascontiguousarray(q, dtype=np.float64)
+    ik_kernel.joint_box(
+        np.minimum(np.maximum(q, -ik_kernel.MAX_JOINT), ik_kernel.MAX_JOINT),
+        limit_box(arm, params),
+        float(rate_hz),
+        lower,
+        upper,
+    )
     return lower, upper
-
-
-def _solve3(m: FloatArray, r: FloatArray) -> FloatArray | None:
-    """``m⁻¹ r`` for a 3×3 ``m`` by Cramer's rule (numpy's solver costs ~10 µs here)."""
-    (a, b, c), (d, e, f), (g, h, i) = m.tolist()
-    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
-    if abs(det) < 1e-300:
-        return None
-    x, y, z = r.tolist()
-    return np.array(
-        [
-            (x * (e * i - f * h) - b * (y * i - f * z) + c * (y * h - e * z)) / det,
-            (a * (y * i - f * z) - x * (d * i - f * g) + c * (d * z - y * g)) / det,
-            (a * (e * z - y * h) - b * (d * z - y * g) + x * (d * h - e * g)) / det,
-        ]
-    )
-
-
-def _bounded_twist(twist: FloatArray) -> FloatArray:
-    """``twist`` scaled down, direction kept, so that ``|v| <= MAX_LINEAR`` and ``|ω| <=
-    MAX_ANGULAR`` (computed without overflow for any finite input)."""
-    largest = float(np.abs(twist).max())
-    if largest * _SQRT3 <= min(MAX_LINEAR, MAX_ANGULAR):  # both norms within bounds: every tick's case
-        return twist
-    unit = twist / largest
-    factor = min(
-        1.0,
-        MAX_LINEAR / (largest * math.hypot(*unit[:3]) or 1.0),
-        MAX_ANGULAR / (largest * math.hypot(*unit[3:]) or 1.0),
-    )
-    return twist * factor if factor < 1.0 else twist
 
 
 def scale_into(velocity: FloatArray, lower: FloatArray, upper: FloatArray) -> FloatArray:
@@ -243,10 +208,11 @@ class DifferentialIK(ArmIK):
         self._grad = np.zeros(n + 1)
         self._grad[n] = -SCALE_WEIGHT
         rate = p.posture_weight * p.posture_gain
-        self._two_rate, self._two_pull = 2.0 * rate, 2.0 * rate * self.posture
-        self._two_wr = 2.0 * p.orientation_weight
-        self._spin_cut = 1.0 - math.sqrt(p.free_axis_weight)
-        self._rate = self.rate_hz
+        self._two_pull = 2.0 * rate * self.posture
+        self._weights = np.array(
+            [self.rate_hz, 2.0 * p.orientation_weight, 2.0 * rate, 1.0 - math.sqrt(p.free_axis_weight)]
+        )
+        self._none = np.zeros(0)  # no point, no free axis
         self._lower = np.zeros(n + 1)  # s ∈ [0, 1]
         self._upper = np.ones(n + 1)
         self._rows = np.zeros((3, n + 1))
@@ -274,57 +240,40 @@ class DifferentialIK(ArmIK):
         orientation cost leaves the rotation about it free (module docstring).
         """
         n = self.n
-        try:
-            q = as_array("q", q, (n,))
-            twist = as_array("twist", twist, (6,))
-            if point is not None:
-                point = as_array("point", point, (3,))
-            if free_axis is not None:
-                free_axis = as_array("free_axis", free_axis, (3,))
-        except ValueError:
-            self.counts["bad_input"] += 1
-            return IKResult(np.zeros(n), "bad_input", float("nan"), np.zeros((6, n)), np.zeros(6))
-        if float(np.abs(q).max()) > 1e300:  # so that the limits' box cannot overflow
-            q = np.clip(q, -1e300, 1e300)
-        twist = _bounded_twist(twist)
-        if point is not None:
-            size = float(np.abs(point).max())
-            if size > MAX_POINT_DISTANCE:  # same direction, at MAX_POINT_DISTANCE
-                unit = point / size
-                point = unit * (MAX_POINT_DISTANCE / float(np.linalg.norm(unit)))
-        jac = self.arm.jacobian(q)
-        if point is not None:  # the Jacobian and the target of the hand-fixed point at x
-            x1, x2, x3 = point.tolist()
-            skew = np.array([[0.0, -x3, x2], [x3, 0.0, -x1], [-x2, x1, 0.0]])
-            jac = jac.copy()
-            jac[:3] -= skew @ jac[3:]
-            twist = twist.copy()
-            twist[:3] += np.cross(twist[3:], point)
-        j_v, j_w = jac[:3], jac[3:]
-        v = twist[:3]
-        n1 = n + 1
-        # the QP ½ xᵀ P x + cᵀ x in x = [q̇; s]: P, c are twice the cost q̇ᵀ H q̇ + 2 gᵀ q̇ of
-        # orientation, posture and damping, minus w_s s; J_v q̇ - s v = 0; the box
+        if not (
+            ready(q, (n,))
+            and ready(twist, (6,))
+            and (point is None or ready(point, (3,)))
+            and (free_axis is None or ready(free_axis, (3,)))
+        ):
+            try:
+                q = np.ascontiguousarray(as_array("q", q, (n,)))
+                twist = np.ascontiguousarray(as_array("twist", twist, (6,)))
+                if point is not None:
+                    point = np.ascontiguousarray(as_array("point", point, (3,)))
+                if free_axis is not None:
+                    free_axis = np.ascontiguousarray(as_array("free_axis", free_axis, (3,)))
+            except ValueError:
+                return self._bad_input()
         hess, grad, rows, lower_s, upper_s = self._hess, self._grad, self._rows, self._lower, self._upper
-        w = twist[3:]
-        if free_axis is not None:  # |W e|² with W = I - (1 - √w_a) a aᵀ: J_ω and ω through W
-            size = math.hypot(*free_axis.tolist())
-            if size > 0.0 and math.isfinite(size):
-                a = free_axis / size
-                j_w = j_w - self._spin_cut * np.outer(a, a @ j_w)
-                w = w - self._spin_cut * float(a @ w) * a
-        hess[:n, :n] = self._two_wr * (j_w.T @ j_w) + self._reg2
-        grad[:n] = self._two_rate * q - (self._two_wr * (j_w.T @ w) + self._two_pull)
-        rows[:, :n] = j_v
-        rows[:, n] = -v
+        status, jac, twist = ik_kernel.prepare(
+            q, twist, self._none if point is None else point, self._none if free_axis is None else free_axis,
+            self.arm.jacobian(q), self._box, self._weights, self._reg2, self._two_pull, hess, grad, rows, lower_s,
+            upper_s,
+        )  # fmt: skip
+        if status:
+            return self._bad_input()
+        j_v, v = jac[:3], twist[:3]
         lower, upper = lower_s[:n], upper_s[:n]
-        bounds_into(self._box, q, self._rate, lower, upper)
         velocity, scale, mode = None, float("nan"), "fallback"
         x = self._qp.solve(hess, grad, rows, self._zero3, lower_s, upper_s)
-        if x is not None and x.shape == (n1,):
-            velocity, scale = self._finish(x, j_v, v)
-            active = (velocity <= lower + 1e-12).any() or (velocity >= upper - 1e-12).any()
-            mode = "scaled" if scale < 1.0 else "limited" if active else "exact"
+        if x is not None and x.shape == (n + 1,):
+            solved, scale, code = ik_kernel.finish(x, jac, twist, self._qp.exact, lower, upper)
+            if code >= 0:
+                velocity, mode = solved, _MODES[code]
+                if scale >= self.params.scale_min:  # every tick's case: done
+                    self.counts[mode] += 1
+                    return IKResult(velocity, mode, scale, jac, twist)
         if scale < self.params.scale_min or velocity is None:
             # the flow's direction is (nearly) blocked: slide along the limits instead
             soft_hess = hess[:n, :n] + (2.0 * TRANSLATION_WEIGHT) * (j_v.T @ j_v)
@@ -345,6 +294,11 @@ class DifferentialIK(ArmIK):
         self.counts[mode] += 1
         return IKResult(velocity, mode, scale, jac, twist)
 
+    def _bad_input(self) -> IKResult:
+        self.counts["bad_input"] += 1
+        n = self.n
+        return IKResult(np.zeros(n), "bad_input", float("nan"), np.zeros((6, n)), np.zeros(6))
+
     def joint_velocity(self, result: IKResult, names: tuple[str, ...]) -> FloatArray:
         """``result``'s velocity spread over the joints ``names`` (e.g. all arm joints): the
         active ones get theirs, every other joint exactly zero."""
@@ -353,19 +307,3 @@ class DifferentialIK(ArmIK):
             if name in names:
                 out[names.index(name)] = result.velocity[i]
         return out
-
-    def _finish(self, x: FloatArray, j_v: FloatArray, v: FloatArray) -> tuple[FloatArray, float]:
-        """``(q̇, s)`` from the QP's solution, the equality made exact for inexact solvers."""
-        n = self.n
-        velocity, scale = x[:n], float(min(1.0, max(0.0, x[n])))
-        if scale > 1.0 - 1e-9:
-            scale = 1.0
-        if self._qp.exact:  # active-set solvers meet equalities to rounding
-            return velocity, scale
-        # ADMM and interior-point solvers leave ~their tolerance on J_v q̇ = s v
-        residual = scale * v - j_v @ velocity
-        if float(residual @ residual) > 1e-20 * (1.0 + float(v @ v)):
-            correction = _solve3(j_v @ j_v.T, residual)
-            if correction is not None:
-                velocity = velocity + j_v.T @ correction
-        return velocity, scale

@@ -58,3 +58,12 @@ def positive(name: str, value: Any) -> float:
     """Return ``value`` as a float if it is a finite number > 0, else raise ``ValueError``
     (a :class:`~fingerflow.ConfigError`) naming ``name``: the parameter files' check."""
     return check_number(name, value, minimum=0.0, exclusive=True)
+
+
+_F64 = np.dtype(np.float64)
+
+
+def ready(value: object, shape: tuple[int, ...]) -> bool:
+    """Whether ``value`` is already what a compiled kernel takes: a C-ordered float array of
+    ``shape`` (its values are the kernel's to check)."""
+    return type(value) is np.ndarray and value.dtype == _F64 and value.shape == shape and value.flags.c_contiguous

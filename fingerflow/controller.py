@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from fingerflow import kernel
-from fingerflow._checks import FloatArray, as_array
+from fingerflow._checks import FloatArray, as_array, ready
 from fingerflow._yaml import ConfigError
 from fingerflow.extent import axis_offsets
 from fingerflow.flow import Region, semi_tangent_flow
@@ -33,13 +33,7 @@ from fingerflow.kernel import MAX_OBJECT_TWIST
 from fingerflow.orientation import co_stiffness, nearest_rotation
 from fingerflow.params import FingerFlowParams
 
-_F64 = np.dtype(np.float64)
 _REGIONS = tuple(Region)
-
-
-def _ready(value: object, shape: tuple[int, ...]) -> bool:
-    """Whether ``value`` is already what the kernel takes: a C-ordered float array of ``shape``."""
-    return type(value) is np.ndarray and value.dtype == _F64 and value.shape == shape and value.flags.c_contiguous
 
 
 @dataclass(frozen=True)
@@ -149,7 +143,7 @@ class FingerFlow:
         """
         x, rotation, q = object_position, object_rotation, q_fingers
         twist = self._no_twist if object_twist is None else object_twist
-        if not (_ready(x, (3,)) and _ready(rotation, (3, 3)) and _ready(q, self._q_shape) and _ready(twist, (6,))):
+        if not (ready(x, (3,)) and ready(rotation, (3, 3)) and ready(q, self._q_shape) and ready(twist, (6,))):
             x, rotation, q, twist = self._checked(x, rotation, q, object_twist)
         out = self._kernel_step(x, rotation, q, twist)
         if out[0] == 1:  # not finite: the check names the argument

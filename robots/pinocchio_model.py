@@ -87,6 +87,10 @@ class PinocchioRobot:
             self.frame_id(key)
         n_arm = len(spec.arm_active)
         self._reduced_in_full = np.r_[np.arange(n_arm), np.arange(len(spec.arm_joints), len(spec.full_joints))]
+        # the arm alone (every finger joint locked): {H} and the frames before the fingers
+        fingers = [model.getJointId(n) for n in spec.finger_joints]
+        self.arm = _Chain(pin.buildReducedModel(model, fingers, reference), spec.arm_joints)
+        self._arm_frames: dict[str, int] = {}
 
     @property
     def nq_full(self) -> int:
@@ -148,6 +152,21 @@ class PinocchioRobot:
         """Forward kinematics and the world pose of one frame (4×4)."""
         self.forward(q, reduced)
         return self.pose(frame, reduced)
+
+    def arm_frame_pose(self, q_full: FloatArray, frame: str = "hand") -> FloatArray:
+        """World pose (4×4) of a frame that no finger moves (``hand``) at the full configuration
+        ``q_full``, from the arm's joints alone: the kinematics of 7 joints, not of every frame."""
+        fid = self._arm_frames.get(frame)
+        if fid is None:
+            link = self._link(frame)
+            if not self.arm.model.existFrame(link):
+                raise ValueError(f"frame {frame!r} is not a frame of the arm of robot {self.spec.name!r}")
+            fid = self._arm_frames[frame] = int(self.arm.model.getFrameId(link))
+        chain = self.arm
+        q = np.asarray(q_full, dtype=np.float64)[: len(chain.names)]
+        pin.forwardKinematics(chain.model, chain.data, chain.to_pin(q))
+        out: FloatArray = pin.updateFramePlacement(chain.model, chain.data, fid).homogeneous
+        return out
 
     def jacobian(self, q: FloatArray, frame: str, reduced: bool = True) -> FloatArray:
         """Frame Jacobian (6, n) at ``q``: rows linear then angular velocity of the frame's

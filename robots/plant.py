@@ -19,11 +19,12 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pinocchio as pin
+from fingerflow.robots import plant_kernel
 from fingerflow.robots.mujoco_model import HAND_TARGET, build_model
 from fingerflow.robots.scene import Scene
 from fingerflow.robots.spec import RobotSpec
 
-from fingerflow._checks import FloatArray, as_array
+from fingerflow._checks import FloatArray, as_array, ready
 
 MAX_REFERENCE_LEAD = 0.05  # [rad] the arm servos' integrated reference stays this close to q
 MAX_HAND_LEAD = (0.01, 0.1)  # [m, rad] the floating hand's target stays this close to the palm
@@ -59,6 +60,8 @@ class Plant:
             ]
         )
         self._arm_act = self.model.actuator_actadr[self.index.arm_actuators]  # the servos' activations
+        self._active_actuators = np.asarray(self.index.arm_actuators[: self._n_active])
+        self._locked_actuators = np.asarray(self.index.arm_actuators[self._n_active :])
         self._arm_qpos = self.index.qpos[: self._n_arm]
         active = self.model.dof_jntid[self._arm_dofs[: self._n_active]]
         self._active_range = self.model.jnt_range[active].T.copy()  # (2, n_active) [rad]
@@ -76,6 +79,8 @@ class Plant:
                 for b in range(self.model.nbody)
             ]
         )
+        self._bodies: dict[str, int] = {}
+        self._free_dofs: dict[str, int] = {}
         self._is_hand = np.zeros(self.model.nbody, dtype=bool)
         self._is_hand[list(self.index.hand_bodies)] = True
         self.reset(robot.home(), np.eye(4) if self.floating else None)
@@ -160,29 +165,34 @@ class Plant:
             if scale < 1.0:
                 self._hand_pose = actual @ pin.exp6(pin.Motion(lead * scale)).homogeneous
             self._set_target()
-            mujoco.mj_step(self.model, self.data)
+            self.physics()
 
     def step(self, arm_velocity: FloatArray, finger_targets: FloatArray, steps: int = 1) -> None:
         """Apply ``q̇_{a,r}`` (active arm joints) [rad/s] and ``q_{f,r}`` [rad] for ``steps``
         timesteps. The locked arm joints get a zero velocity reference."""
-        n_fingers = len(self.robot.finger_joints)
         if self.floating:
             raise ValueError(f"robot {self.robot.name!r} is a floating hand: move it with step_hand")
-        v = as_array("arm_velocity", arm_velocity, (self._n_active,))
-        f = as_array("finger_targets", finger_targets, (n_fingers,))
+        v, f = arm_velocity, finger_targets
+        if not (ready(v, (self._n_active,)) and ready(f, (len(self.index.finger_actuators),))):
+            v = as_array("arm_velocity", v, (self._n_active,))
+            f = as_array("finger_targets", f, (len(self.robot.finger_joints),))
         ctrl = self.data.ctrl
-        ctrl[self.index.arm_actuators] = 0.0
-        v = np.clip(v, -self._velocity_limit, self._velocity_limit)
-        ctrl[self.index.arm_actuators[: self._n_active]] = v
+        v = np.minimum(np.maximum(v, -self._velocity_limit), self._velocity_limit)
+        ctrl[self._locked_actuators] = 0.0
+        ctrl[self._active_actuators] = v
         ctrl[self.index.finger_actuators] = f
         if self._exact:
             self._step_exact(v, steps)
         else:
-            mujoco.mj_step(self.model, self.data, nstep=steps)
+            self.physics(steps)
         # anti-windup: a blocked arm (a collision) must not integrate its reference away
         act = self._arm_act
         q = self.data.qpos[self._arm_qpos]
-        self.data.act[act] = np.clip(self.data.act[act], q - MAX_REFERENCE_LEAD, q + MAX_REFERENCE_LEAD)
+        self.data.act[act] = np.minimum(np.maximum(self.data.act[act], q - MAX_REFERENCE_LEAD), q + MAX_REFERENCE_LEAD)
+
+    def physics(self, steps: int = 1) -> None:
+        """``steps`` timesteps of MuJoCo under the controls as they are (``mj_step``)."""
+        mujoco.mj_step(self.model, self.data, nstep=steps)
 
     def _step_exact(self, velocity: FloatArray, steps: int) -> None:
         """The active arm joints follow ``velocity`` exactly within their position limits."""
@@ -194,7 +204,7 @@ class Plant:
             self.data.qvel[dofs] = 0.0
             self.data.qvel[dofs[: self._n_active]] = (target - q) / self.timestep
             self.data.act[self._arm_act] = self.data.qpos[self._arm_qpos]
-            mujoco.mj_step(self.model, self.data)
+            self.physics()
             self.data.qpos[qpos] = target
         mujoco.mj_forward(self.model, self.data)
 
@@ -206,10 +216,16 @@ class Plant:
 
     def body_pose(self, name: str) -> FloatArray:
         """World pose (4×4) of any body (``bottle``, ...)."""
-        body = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)
-        if body < 0:
-            raise ValueError(f"body {name!r} is not in the plant")
-        return self._pose(body)
+        return self._pose(self._body_id(name))
+
+    def _body_id(self, name: str) -> int:
+        body = self._bodies.get(name)
+        if body is None:
+            body = int(mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name))
+            if body < 0:
+                raise ValueError(f"body {name!r} is not in the plant")
+            self._bodies[name] = body
+        return body
 
     def _pose(self, body: int) -> FloatArray:
         out = np.eye(4)
@@ -218,10 +234,13 @@ class Plant:
         return out
 
     def _free_dof_of(self, body: str) -> int:
-        joint = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, f"{body}_free")
-        if joint < 0:
-            raise ValueError(f"body {body!r} has no free joint {body}_free in the plant")
-        return int(self.model.jnt_dofadr[joint])
+        dof = self._free_dofs.get(body)
+        if dof is None:
+            joint = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, f"{body}_free")
+            if joint < 0:
+                raise ValueError(f"body {body!r} has no free joint {body}_free in the plant")
+            dof = self._free_dofs[body] = int(self.model.jnt_dofadr[joint])
+        return dof
 
     def body_velocity(self, body: str = "bottle") -> FloatArray:
         """The linear velocity [m/s] (world) of a free body's joint (its origin)."""
@@ -250,9 +269,7 @@ class Plant:
     def sees(self, body: str, frame: str = "camera") -> bool:
         """Whether the line of sight from a frame (the head camera) to a body's centre meets
         that body first (``mj_ray`` over all geoms but the camera's own)."""
-        target = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, body)
-        if target < 0:
-            raise ValueError(f"body {body!r} is not in the plant")
+        target = self._body_id(body)
         eye = self.frame_pose(frame)[:3, 3]
         direction = self.data.xpos[target] - eye
         geom = np.array([-1], dtype=np.int32)
@@ -265,20 +282,20 @@ class Plant:
         paper's external torque estimate sees); the robot touching itself is internal. With
         ``touching`` (a body name), only the contacts with that body count."""
         data, model = self.data, self.model
-        contact = _IS_CONTACT[data.efc_type]
-        forces = np.where(contact, data.efc_force, 0.0)
-        if contact.any():
-            rows = np.flatnonzero(contact)
-            ids = data.efc_id[rows]
-            a, b = model.geom_bodyid[data.contact.geom1[ids]], model.geom_bodyid[data.contact.geom2[ids]]
-            internal = self._is_robot[a] & self._is_robot[b]
-            if touching is not None:
-                only = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, touching)
-                internal |= (a != only) & (b != only)
-            forces[rows[internal]] = 0.0
-        result = np.zeros(self.model.nv)
-        if forces.size:
-            mujoco.mj_mulJacTVec(self.model, self.data, result, forces)
+        only = -1
+        if touching is not None:
+            if touching not in self._bodies and mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, touching) < 0:
+                return np.zeros(len(self.index.dof))  # a body not in the scene touches nothing
+            only = self._body_id(touching)
+        contacts = data.contact
+        forces, left = plant_kernel.external_forces(
+            data.efc_type, data.efc_force, data.efc_id, contacts.geom1, contacts.geom2, model.geom_bodyid,
+            _IS_CONTACT, self._is_robot, only,
+        )  # fmt: skip
+        if not left:
+            return np.zeros(len(self.index.dof))
+        result = np.zeros(model.nv)
+        mujoco.mj_mulJacTVec(model, data, result, forces)
         out: FloatArray = result[self.index.dof]
         return out
 

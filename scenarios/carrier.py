@@ -81,7 +81,7 @@ class ArmCarrier:
 
     def hand_pose(self) -> FloatArray:
         self._q = self.plant.q()
-        return self.robot.frame_pose(self._q, "hand")
+        return self.robot.arm_frame_pose(self._q, "hand")
 
     def q_fingers(self) -> FloatArray:
         return self.plant.q_fingers()

@@ -28,6 +28,13 @@ def _scenario(name: str) -> Any:
     return load_scenario(path)
 
 
+def cmd_bench_loop(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.scenarios.bench import bench_loop
+
+    given = {k: getattr(args, k) for k in ("trial", "repeats") if getattr(args, k) is not None}
+    return bench_loop(_scenario(args.scenario), **given)
+
+
 def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
     from fingerflow.scenarios.run import run_scenario
 
@@ -130,6 +137,16 @@ def _add_fresh(p: Any) -> None:
 
 
 def register(sub: Any, bench: Any) -> None:
+    p = add_command(
+        bench,
+        "loop",
+        "the closed loop on a fixed trial: simulated s per wall s, the tick split into physics, FF, IK, rest",
+        cmd_bench_loop,
+        params=False,
+    )
+    p.add_argument("scenario", nargs="?", default="roly_poly", help="a scenario YAML or a shipped name (roly_poly)")
+    p.add_argument("--trial", type=cli.seed, help="the trial's index (default 0)")
+    p.add_argument("--repeats", type=cli.count, help="timed runs after a warm-up (default 3)")
     p = add_command(
         sub, "run", "run a scenario's trials in MuJoCo (resumable) and summarise them", cmd_run, params=False
     )

@@ -156,7 +156,13 @@ def simulate(scenario: Scenario, trial: int, observer: Observer | None = None) -
     """Run one trial; return its row and its trajectory arrays (the loop of the module
     docstring). ``observer``, if given, sees every tick's state (:meth:`Trial.state`)."""
     wall = time.perf_counter()
-    run = Trial(scenario, trial)
+    return run_loop(Trial(scenario, trial), wall, observer)
+
+
+def run_loop(run: Trial, wall: float, observer: Observer | None = None) -> tuple[TrialRow, dict[str, Any]]:
+    """The loop of a built trial (the module docstring) from its start to its end; ``wall``
+    is when the trial began [s of ``time.perf_counter``]."""
+    scenario = run.scenario
     gamma = lambda q, x: run.ff.hull(q).gamma(x[None])[0]  # noqa: E731
     book = Bookkeeper(run.ff.attractor, gamma, run.dt, run.ff.params.desired_rotation)
     recorder, end = Recorder(), scenario.duration

@@ -16,15 +16,19 @@ def _run(code: str, cwd: Path) -> str:
     ).stdout
 
 
-def test_the_method_imports_numpy_and_yaml_only(tmp_path: Path) -> None:
+def test_the_method_imports_numpy_yaml_and_numba_only(tmp_path: Path) -> None:
+    """The method's imports are numpy, PyYAML and numba (with what numba itself imports where
+    it is installed: llvmlite, scipy's LAPACK if present)."""
     code = (
-        "import sys, json; before = set(sys.modules); import fingerflow, fingerflow.cli, fingerflow.verify; "
-        "print(json.dumps(sorted({m.split('.')[0] for m in set(sys.modules) - before})))"
+        "import sys, json; before = set(sys.modules); import {}; "
+        "print(json.dumps(sorted({{m.split('.')[0] for m in set(sys.modules) - before}})))"
     )
-    new = set(json.loads(_run(code, tmp_path)))
-    allowed = set(sys.stdlib_module_names) | {"fingerflow", "numpy", "yaml", "_yaml"} | NUMPY_INTERNALS
+    new = set(json.loads(_run(code.format("fingerflow, fingerflow.cli, fingerflow.verify"), tmp_path)))
+    compiler = set(json.loads(_run(code.format("numba"), tmp_path)))
+    allowed = set(sys.stdlib_module_names) | {"fingerflow", "numpy", "yaml", "_yaml"} | NUMPY_INTERNALS | compiler
     third_party = {m for m in new - allowed if not m.startswith("_cython")}
     assert not third_party, third_party
+    assert {"numba", "llvmlite"} <= compiler
 
 
 def test_the_stack_installs_inside_the_fingerflow_namespace(tmp_path: Path) -> None:

@@ -1,0 +1,41 @@
+"""The plant's per-tick bookkeeping of MuJoCo's contacts, compiled (numba): which contact
+constraints count for ``τ_ext`` (:meth:`fingerflow.robots.plant.Plant.contact_torques`)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fingerflow._checks import FloatArray
+from fingerflow._jit import jit
+
+
+@jit
+def external_forces(
+    efc_type: np.ndarray,
+    efc_force: FloatArray,
+    efc_id: np.ndarray,
+    geom1: np.ndarray,
+    geom2: np.ndarray,
+    geom_body: np.ndarray,
+    is_contact: np.ndarray,
+    is_robot: np.ndarray,
+    only: int,
+) -> tuple[FloatArray, bool]:
+    """The constraint forces (nefc,) of the contacts between the robot and the world outside
+    it (with ``only`` ≥ 0: that body alone), zero elsewhere, and whether any is left. A contact
+    within the robot is internal; one between two bodies outside it has no part on the
+    robot's joints."""
+    forces = np.zeros(efc_force.shape[0])
+    left = False
+    for row in range(efc_type.shape[0]):
+        if not is_contact[efc_type[row]]:
+            continue
+        contact = efc_id[row]
+        a, b = geom_body[geom1[contact]], geom_body[geom2[contact]]
+        if is_robot[a] == is_robot[b]:  # within the robot, or both outside it
+            continue
+        if only >= 0 and a != only and b != only:
+            continue
+        forces[row] = efc_force[row]
+        left = True
+    return forces, left
