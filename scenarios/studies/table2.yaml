@@ -15,9 +15,7 @@ cells:
     overrides: {controller: {kind: ff}}
     paper: {dorsal: [134, 134], palmar: [159, 160], total: [293, 294]}
   # Ours, on the same starts: FF with the arm of the paper's simulation (Sec. 6.4: a 7-DoF
-  # neoDavid; the hardware and our scenarios lock the wrist, footnote 6), and FF with the
-  # orientation regulator taking the cylinder up to a spin about its own axis.
+  # neoDavid; the hardware and our scenarios lock the wrist, footnote 6). (The cylinder taken
+  # up to a spin about its own axis, once a cell of its own, is neoDavid's default since 0.3.0.)
   ff_7dof:
     overrides: {robot: {name: neodavid, unlock: [wrist_1, wrist_2]}, controller: {kind: ff}}
-  ff_axis:
-    overrides: {controller: {kind: ff, finger_flow: {object_symmetry: axis}}}

@@ -46,17 +46,17 @@ def test_a_reduced_table2_runs_every_method_on_the_same_starts(
 ) -> None:
     out, figures = table2
     assert figures["study"] == "table2"
-    for method in ("pbvs", "open_loop_ff", "ff", "ff_7dof", "ff_axis"):
+    for method in ("pbvs", "open_loop_ff", "ff", "ff_7dof"):
         cell = figures[method]
         assert cell["trials"] == 2 and cell["dorsal"]["trials"] + cell["palmar"]["trials"] == 2
         assert (
             cell["paper"]["total"]["trials"] == 294 if method in ("pbvs", "open_loop_ff", "ff") else not cell["paper"]
         )
-    starts = [[r["start_x"] for r in _rows(out / m)] for m in ("pbvs", "open_loop_ff", "ff", "ff_7dof", "ff_axis")]
+    starts = [[r["start_x"] for r in _rows(out / m)] for m in ("pbvs", "open_loop_ff", "ff", "ff_7dof")]
     assert all(s == starts[0] for s in starts)
     assert (out / "outcomes.png").stat().st_size > 0 and json.loads((out / "study.json").read_text())["ff"]
     table = (out / "study.md").read_text().splitlines()
-    assert len(table) == 7 and table[2].startswith("| pbvs |") and "0/134 dorsal" in table[2]
+    assert len(table) == 6 and table[2].startswith("| pbvs |") and "0/134 dorsal" in table[2]
     again = _study("table2", out, 2, capsys, "--workers", "1")  # resumes: nothing to run
     assert {m: again[m]["successes"] for m in ("pbvs", "ff")} == {m: figures[m]["successes"] for m in ("pbvs", "ff")}
 
@@ -71,7 +71,7 @@ def test_a_dask_cluster_on_loopback_gives_the_local_pool_rows(
         n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
     ) as cluster:
         figures = _study("table2", tmp_path, 2, capsys, "--cluster", cluster.scheduler_address)
-    for method in ("pbvs", "open_loop_ff", "ff", "ff_7dof", "ff_axis"):
+    for method in ("pbvs", "open_loop_ff", "ff", "ff_7dof"):
         assert _rows(tmp_path / method) == _rows(local / method)
         assert figures[method]["trials"] == 2
         for row in _rows(tmp_path / method):  # the client wrote the workers' trajectories
