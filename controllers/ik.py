@@ -145,13 +145,7 @@ def velocity_bounds(
     joint inside the margin may stay but not go deeper (:func:`fingerflow.controllers.ik_kernel.joint_box`)."""
     lower, upper = np.empty(arm.n), np.empty(arm.n)
     q = np.ascontiguousarray(q, dtype=np.float64)
-    ik_kernel.joint_box(
-        np.minimum(np.maximum(q, -ik_kernel.MAX_JOINT), ik_kernel.MAX_JOINT),
-        limit_box(arm, params),
-        float(rate_hz),
-        lower,
-        upper,
-    )
+    ik_kernel.joint_box(q, limit_box(arm, params), float(rate_hz), lower, upper)
     return lower, upper
 
 

@@ -100,7 +100,7 @@ def prepare(
     grad[:n] = two_rate * qc - (two_wr * (j_w.T @ w) + two_pull)
     rows[:, :n] = jac[:3]
     rows[0, n], rows[1, n], rows[2, n] = -t[0], -t[1], -t[2]
-    joint_box(qc, box, rate, lower, upper)
+    joint_box(q, box, rate, lower, upper)
     return 0, jac, t
 
 
@@ -108,10 +108,12 @@ def prepare(
 def joint_box(q: FloatArray, box: FloatArray, rate: float, lower: FloatArray, upper: FloatArray) -> None:
     """The box on ``q̇`` at ``q`` (written into the first ``n`` entries of ``lower``, ``upper``):
     ``max(-q̇_max, min(0, (q_min + m - q) rate)) ≤ q̇ ≤ min(q̇_max, max(0, (q_max - m - q) rate))``,
-    the position limits over one period ``1/rate`` and the velocity limits; it always holds 0."""
+    the position limits over one period ``1/rate`` and the velocity limits; it always holds 0
+    (``q`` taken within ``±MAX_JOINT``, so it cannot overflow)."""
     for j in range(q.shape[0]):
-        lower[j] = max(box[0, j], min(0.0, (box[2, j] - q[j]) * rate))
-        upper[j] = min(box[1, j], max(0.0, (box[3, j] - q[j]) * rate))
+        qj = min(max(q[j], -MAX_JOINT), MAX_JOINT)
+        lower[j] = max(box[0, j], min(0.0, (box[2, j] - qj) * rate))
+        upper[j] = min(box[1, j], max(0.0, (box[3, j] - qj) * rate))
 
 
 @jit

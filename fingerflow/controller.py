@@ -29,7 +29,6 @@ from fingerflow._yaml import ConfigError
 from fingerflow.extent import axis_offsets
 from fingerflow.flow import Region, semi_tangent_flow
 from fingerflow.hull import HandHull
-from fingerflow.kernel import MAX_OBJECT_TWIST
 from fingerflow.orientation import co_stiffness, nearest_rotation
 from fingerflow.params import FingerFlowParams
 
@@ -211,9 +210,7 @@ class FingerFlow:
         law. Inputs are taken as already checked (``object_rotation`` a rotation).
         """
         p = self.params
-        given = self._no_twist
-        if object_twist is not None:
-            given = np.clip(as_array("object_twist", object_twist, (6,)), -MAX_OBJECT_TWIST, MAX_OBJECT_TWIST)
+        given = self._no_twist if object_twist is None else as_array("object_twist", object_twist, (6,))
         result: tuple[FloatArray, bool, float, FloatArray] = kernel.references(
             np.asarray(object_position, dtype=np.float64), np.asarray(object_flow, dtype=np.float64),
             self.angular_velocity(object_rotation), given, p.compensate_rotation, p.max_linear_speed,

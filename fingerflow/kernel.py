@@ -772,8 +772,9 @@ def references(
     power_grasp: FloatArray,
 ) -> tuple[FloatArray, bool, float, FloatArray]:
     """Hand and finger references for the object flow ``f`` (Eq. (19)-(21), (32)-(33)):
-    ``χ_r = [v; ω] + χ_o`` with ``v = -f`` (``- ω × x`` with ``compensate``), scaled as a whole
-    into the speed bounds; ``(twist, saturated, ε, q_{f,r})``."""
+    ``χ_r = [v; ω] + χ_o`` with ``v = -f`` (``- ω × x`` with ``compensate``), ``χ_o`` clipped to
+    ``MAX_OBJECT_TWIST`` per element, scaled as a whole into the speed bounds;
+    ``(twist, saturated, ε, q_{f,r})``."""
     x1, x2, x3 = x[0], x[1], x[2]
     w1, w2, w3 = w
     v1, v2, v3 = -flow[0], -flow[1], -flow[2]
@@ -783,7 +784,8 @@ def references(
         v3 -= w1 * x2 - w2 * x1
     twist = np.empty(6)
     twist[0], twist[1], twist[2], twist[3], twist[4], twist[5] = v1, v2, v3, w1, w2, w3
-    twist += object_twist
+    for i in range(6):
+        twist[i] += min(max(object_twist[i], -MAX_OBJECT_TWIST), MAX_OBJECT_TWIST)
     # one factor for the whole twist keeps the object's relative motion along f_t
     linear = math.sqrt(twist[0] * twist[0] + twist[1] * twist[1] + twist[2] * twist[2])
     angular = math.sqrt(twist[3] * twist[3] + twist[4] * twist[4] + twist[5] * twist[5])
@@ -904,9 +906,6 @@ def step(
         u1, u2, u3 = x[0] / largest, x[1] / largest, x[2] / largest
         scale = FAR_DISTANCE / math.sqrt(u1 * u1 + u2 * u2 + u3 * u3)
         x[0], x[1], x[2] = u1 * scale, u2 * scale, u3 * scale
-    given = np.empty(6)
-    for i in range(6):
-        given[i] = min(max(object_twist[i], -MAX_OBJECT_TWIST), MAX_OBJECT_TWIST)
     joints = posed_joints(index, offsets, q, form[4], form[5])
     shape = (form[0], form[1], form[2], form[3])
     v1, v2, v3, region, gamma, e, angle = point_flow(joints, lengths, ext, shape, x[0], x[1], x[2], p)
@@ -922,7 +921,7 @@ def step(
         )
         flow[0], flow[1], flow[2] = f1, f2, f3
     twist, saturated, epsilon, targets = references(
-        x, flow, w, given, compensate, max_linear, max_angular, p[2], gain, hand_cage, power_grasp
+        x, flow, w, object_twist, compensate, max_linear, max_angular, p[2], gain, hand_cage, power_grasp
     )
     result = np.empty(6 + fingers + 11)
     result[0:6] = twist

@@ -105,7 +105,9 @@ class PinocchioRobot:
 
     def frame_id(self, frame: str, reduced: bool = False) -> int:
         """Pinocchio frame id of a named frame or URDF link; a clear error if unknown."""
-        chain = self.reduced if reduced else self.full
+        return self._frame_in(self.reduced if reduced else self.full, frame)
+
+    def _frame_in(self, chain: _Chain, frame: str) -> int:
         link = self._link(frame)
         if not chain.model.existFrame(link):
             raise ValueError(
@@ -158,10 +160,7 @@ class PinocchioRobot:
         ``q_full``, from the arm's joints alone: the kinematics of 7 joints, not of every frame."""
         fid = self._arm_frames.get(frame)
         if fid is None:
-            link = self._link(frame)
-            if not self.arm.model.existFrame(link):
-                raise ValueError(f"frame {frame!r} is not a frame of the arm of robot {self.spec.name!r}")
-            fid = self._arm_frames[frame] = int(self.arm.model.getFrameId(link))
+            fid = self._arm_frames[frame] = self._frame_in(self.arm, frame)
         chain = self.arm
         q = np.asarray(q_full, dtype=np.float64)[: len(chain.names)]
         pin.forwardKinematics(chain.model, chain.data, chain.to_pin(q))

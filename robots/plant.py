@@ -173,9 +173,10 @@ class Plant:
         if self.floating:
             raise ValueError(f"robot {self.robot.name!r} is a floating hand: move it with step_hand")
         v, f = arm_velocity, finger_targets
-        if not (ready(v, (self._n_active,)) and ready(f, (len(self.index.finger_actuators),))):
+        n_fingers = len(self.index.finger_actuators)
+        if not (ready(v, (self._n_active,)) and ready(f, (n_fingers,))):
             v = as_array("arm_velocity", v, (self._n_active,))
-            f = as_array("finger_targets", f, (len(self.robot.finger_joints),))
+            f = as_array("finger_targets", f, (n_fingers,))
         ctrl = self.data.ctrl
         v = np.minimum(np.maximum(v, -self._velocity_limit), self._velocity_limit)
         ctrl[self._locked_actuators] = 0.0
