@@ -27,6 +27,11 @@ from fingerflow.robots.spec import RobotSpec
 from fingerflow._checks import FloatArray, as_array, ready
 
 MAX_REFERENCE_LEAD = 0.05  # [rad] the arm servos' integrated reference stays this close to q
+# [kg m²] added to an exactly tracking arm's joints (plant.arm_tracking: exact): a contact's
+# 100 N m changes their velocity by 1e-6 rad/s in a 1 ms step (~1.6e-7 rad/s measured with a
+# grasped object, tests/robots/test_mount.py); 1e9 (a ratio of 1e15 to a phalanx's inertia)
+# left MuJoCo's contact solver inaccurate (95 of the ladder's 100 exact trials then collided)
+EXACT_ARMATURE = 1e5
 MAX_HAND_LEAD = (0.01, 0.1)  # [m, rad] the floating hand's target stays this close to the palm
 
 # Which constraint types are contacts, as a lookup table by type (np.isin cost ~140 µs a tick)
@@ -53,6 +58,8 @@ class Plant:
         self._n_active = 0 if self.floating else len(robot.arm_active)
         self._n_arm = 0 if self.floating else len(robot.arm_joints)
         self._arm_dofs = self.index.dof[: self._n_arm]
+        if self._exact:  # a kinematic arm: no force moves its joints within a step (_step_exact)
+            self.model.dof_armature[self._arm_dofs] += EXACT_ARMATURE
         self._velocity_limit = np.array(
             [
                 self.model.actuator_ctrlrange[a, 1] if self.model.actuator_ctrllimited[a] else np.inf
@@ -84,6 +91,10 @@ class Plant:
         self._is_hand = np.zeros(self.model.nbody, dtype=bool)
         self._is_hand[list(self.index.hand_bodies)] = True
         self.reset(robot.home(), np.eye(4) if self.floating else None)
+
+    def is_robot_body(self, body: int) -> bool:
+        """Whether body ``body`` (an id) is the robot's, not the scene's."""
+        return bool(self._is_robot[body])
 
     @property
     def time(self) -> float:
@@ -196,7 +207,13 @@ class Plant:
         mujoco.mj_step(self.model, self.data, nstep=steps)
 
     def _step_exact(self, velocity: FloatArray, steps: int) -> None:
-        """The active arm joints follow ``velocity`` exactly within their position limits."""
+        """The active arm joints follow ``velocity`` exactly within their position limits:
+        each timestep starts with the velocity that reaches the clipped target, and the arm's
+        dofs carry ``EXACT_ARMATURE`` (``__init__``), so no force (the object's, a contact's,
+        a damper's, a servo's) changes it within the step. The arm moves by its velocity, as
+        the contacts see it: a hand whose positions were reset after each step instead (an
+        earlier form) moved by jumps that friction does not see and lost 77 of 79 confirmed
+        grasps in the pour on the ladder's exact rung."""
         qpos, dofs = self._arm_qpos[: self._n_active], self._arm_dofs
         low, high = self._active_range
         for _ in range(steps):
@@ -206,8 +223,6 @@ class Plant:
             self.data.qvel[dofs[: self._n_active]] = (target - q) / self.timestep
             self.data.act[self._arm_act] = self.data.qpos[self._arm_qpos]
             self.physics()
-            self.data.qpos[qpos] = target
-        mujoco.mj_forward(self.model, self.data)
 
     def frame_pose(self, frame: str) -> FloatArray:
         """World pose (4×4) of a named frame (``hand``, ``camera``, ``<finger>_tip``)."""

@@ -111,6 +111,8 @@ def test_a_floating_hand_lifts_a_bottle_in_a_side_grasp_without_slip(neodavid: R
 
 
 def test_an_exact_arm_follows_its_velocity_within_the_limits(spec: RobotSpec) -> None:
+    """In 0.5 s the joints move by the velocity, clipped at the limits, to 1e-6 rad (the
+    armature lets the servos and dampers change a step's velocity by ~1e-7 rad/s)."""
     plant = Plant(spec.with_plant(arm_tracking="exact"))
     plant.reset(spec.home())
     n = len(spec.arm_active)
@@ -119,7 +121,7 @@ def test_an_exact_arm_follows_its_velocity_within_the_limits(spec: RobotSpec) ->
     plant.step(velocity, spec.finger_configuration("hand_cage"), steps=500)
     limits = PinocchioRobot(spec).limits()
     expected = np.clip(spec.home()[:n] + velocity * 0.5, limits.lower[:n], limits.upper[:n])
-    assert np.abs(plant.q()[:n] - expected).max() < 1e-9
+    assert np.abs(plant.q()[:n] - expected).max() < 1e-6
 
 
 def test_mount_and_tracking_are_validated(spec: RobotSpec) -> None:
@@ -127,3 +129,46 @@ def test_mount_and_tracking_are_validated(spec: RobotSpec) -> None:
         spec.with_plant(mount="wheels")
     with pytest.raises(ConfigError, match=r"robot.arm_tracking: .*'perfect'"):
         spec.with_plant(arm_tracking="perfect")
+
+
+def test_an_exact_arm_moves_by_the_velocity_its_contacts_see(neodavid: RobotSpec) -> None:
+    """Regression: the exact arm's positions were reset after each timestep, jumps that the
+    contacts do not see, so a held object stayed behind (77 of 79 confirmed grasps lost in
+    the pour on the ladder's exact rung). With the roly-poly closed in the power grasp at the
+    grasp posture (contact forces on the hand) and the shoulder turning, every timestep moves
+    the active joints by exactly the velocity the physics used, the commanded one."""
+    from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
+
+    spec = neodavid.with_plant(arm_tracking="exact")
+    robot = PinocchioRobot(spec)
+    ff = spec.finger_flow
+    centre = np.array([0.35, -0.45, 1.34])  # the roly-poly scenario's setup.object_centre
+    attractor = np.array([0.0, 0.0, 0.03])
+    up = np.array([0.0, 0.0, 1.0])
+    found = grasp_posture(robot, centre, up, attractor, ff.desired_rotation, solver_starts(robot, 6))
+    assert found is not None
+    q = spec.home()
+    n = len(spec.arm_active)
+    q[:n] = found.q
+    q[len(spec.arm_joints) :] = ff.hand_cage
+    hand = robot.frame_pose(q, "hand")
+    bottle = GraspObject(
+        position=tuple(hand[:3, 3] + hand[:3, :3] @ attractor), orientation=hand[:3, :3] @ ff.desired_rotation,
+        radius=0.03, height=0.2, mass=0.4, com_offset=-0.085, round_base=True,
+    )  # fmt: skip
+    pedestal = Table(position=(float(centre[0]), float(centre[1])), height=float(centre[2]) - 0.1, radius=0.06)
+    plant = Plant(spec, Scene(table=pedestal, bottle=bottle))
+    plant.reset(q)
+    for k in range(150):  # close over 0.5 s, hold 1 s
+        fingers = ff.hand_cage + min(1.0, k / 50) * (ff.power_grasp - ff.hand_cage)
+        plant.step(np.zeros(n), fingers, steps=10)
+    assert np.abs(plant.finger_torques("bottle")).max() > 0.1  # the object pushes on the hand
+    velocity = np.zeros(n)
+    velocity[:3] = [0.15, 0.15, -0.2]  # the shoulder's joints [rad/s]: the hand goes up and out
+    dofs = plant.index.dof[:n]
+    for _ in range(300):
+        before = plant.q()[:n]
+        plant.step(velocity, ff.power_grasp)
+        moved = (plant.q()[:n] - before) / plant.timestep
+        assert np.abs(moved - velocity).max() < 1e-6, moved - velocity
+        assert np.abs(plant.data.qvel[dofs] - velocity).max() < 1e-6, plant.data.qvel[dofs] - velocity
