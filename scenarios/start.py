@@ -15,10 +15,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+import mujoco
 import numpy as np
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.plant import Plant
-from fingerflow.robots.scene import Scene
+from fingerflow.robots.scene import Scene, Table
 from fingerflow.scenarios.observers import wrap_angle
 from fingerflow.scenarios.spec import Scenario
 from fingerflow.scenarios.task import Draw, Placement, object_in_world, task_for
@@ -228,7 +229,8 @@ def _check_grasp_reach(robot: PinocchioRobot, scenario: Scenario, centre: FloatA
     per scenario and process)."""
     from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
 
-    key = (scenario.name, repr((centre.tolist(), scenario.controller.finger_flow.desired_rotation.tolist())))
+    support = task_for(scenario.kind).support(scenario, centre)
+    key = (scenario.name, repr((centre.tolist(), scenario.controller.finger_flow.desired_rotation.tolist(), support)))
     if key in _GRASP_CHECKED:
         return
     params = scenario.controller.finger_flow
@@ -241,7 +243,42 @@ def _check_grasp_reach(robot: PinocchioRobot, scenario: Scenario, centre: FloatA
             "object there at the grasp pose (x*, the axis of controller.finger_flow.desired_rotation) within its "
             "joint limits"
         )
+    if support is not None:
+        clear = support_clearance(robot, found.q, support, params.power_grasp)
+        if clear < SUPPORT_CLEARANCE:
+            raise ValueError(
+                f"scenario {scenario.name!r}: setup.table_radius {support.radius}: the arm holding the grasp pose "
+                f"at setup.object_centre {centre.tolist()} passes {clear * 1000:.1f} mm from its support "
+                f"(at least {SUPPORT_CLEARANCE * 1000:.0f} mm)"
+            )
     _GRASP_CHECKED.add(key)
+
+
+SUPPORT_CLEARANCE = 0.01
+"""[m] How far the robot holding the grasp pose must stay from the object's support: the
+fingers' radius. The arm reaches that posture from every side, and a support it grazes there
+blocks the servo arm on its way in (the roly-poly's first pedestal: 2.4 mm)."""
+
+
+def support_clearance(robot: PinocchioRobot, q_arm: FloatArray, support: Table, fingers: FloatArray) -> float:
+    """The smallest distance [m] between the robot (active joints ``q_arm``, the fingers at
+    ``fingers``) and the support ``support`` (MuJoCo's geom distance; negative: overlap)."""
+    plant = Plant(robot.spec.with_plant(mount="arm"), Scene(table=support))
+    q = robot.spec.home()
+    q[: len(q_arm)] = q_arm
+    q[len(robot.spec.arm_joints) :] = fingers
+    plant.reset(q)
+    model, data = plant.model, plant.data
+    table = model.body("table").id
+    robot_geoms = [g for g in range(model.ngeom) if plant.is_robot_body(int(model.geom_bodyid[g]))]
+    fromto = np.zeros(6)
+    best = np.inf
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] != table:
+            continue
+        for r in robot_geoms:
+            best = min(best, float(mujoco.mj_geomDistance(model, data, g, r, 0.1, fromto)))
+    return best
 
 
 def _unreachable(
@@ -254,14 +291,21 @@ def _unreachable(
         return f"object beyond the arm's reach of {reach:.2f} m ({placed_by})"
     scene = Scene(table=placed.table, bottle=placed.bottle, **placed.scene_options)
     if not _clear_start(robot.spec, scene, q):
-        return "hand not clear of the scene or object out of view"
+        return "hand not clear of the scene, below the table's top or object out of view"
     return None
 
 
 def _clear_start(spec: Any, scene: Scene, q_arm: FloatArray) -> bool:
-    """Whether the arm at ``q_arm`` keeps the hand clear of the scene and sees the object;
-    judged on the arm whatever carries the hand in the trial, so every rung of the ladder
-    study starts from the same hand poses."""
+    """Whether the arm at ``q_arm`` keeps the hand clear of the scene, above the object's
+    support, and sees the object; judged on the arm whatever carries the hand in the trial,
+    so every rung of the ladder study starts from the same hand poses.
+
+    *Above the support*: every geom of the hand (palm and fingers) has its centre above the
+    table's top. The paper starts the arm "above the table" (Sec. 6.1) and the simulation
+    study's hand "around" a cylinder standing on a tabletop (Sec. 6.4); Finger Flow knows no
+    obstacle but the object, so a hand started under the top meets its underside on the way
+    (on the ladder's floating rung, 5 of its 6 false confirmations: the hand pressed under
+    the pedestal, never touching the object)."""
     plant = Plant(spec.with_plant(mount="arm"), scene)
     q = spec.home()
     q[: len(q_arm)] = q_arm
@@ -269,6 +313,10 @@ def _clear_start(spec: Any, scene: Scene, q_arm: FloatArray) -> bool:
     for c in plant.data.contact[: plant.data.ncon]:
         bodies = {plant.model.body(plant.model.geom_bodyid[g]).name for g in (c.geom1, c.geom2)}
         if not bodies <= {"bottle", "table"} and c.dist < 0.01:
+            return False
+    if scene.table is not None:
+        hand = np.isin(plant.model.geom_bodyid, plant.index.hand_bodies)
+        if float(plant.data.geom_xpos[hand, 2].min()) <= scene.table.height:
             return False
     return plant.sees("bottle")
 

@@ -103,6 +103,11 @@ class Task:
         (the default): the object is drawn around the hand's start."""
         return None
 
+    def support(self, scenario: Scenario, centre: FloatArray) -> Table | None:
+        """What the object stands on when its centre is at ``centre`` [m] (world), for a kind
+        whose object stands at one place (:meth:`object_centre`); ``None``: nothing."""
+        return None
+
     def disturb(self, episode: Episode, t: float, speed: float, confirmed: float | None) -> None:
         """Change the scene at ``t`` [s], the object at ``speed`` [m/s], the grasp confirmed at
         ``confirmed`` [s] (or not yet)."""

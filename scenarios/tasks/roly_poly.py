@@ -27,9 +27,11 @@ class RolyPoly(Task):
         # collision (Table 4). Both are judged on the robot's own hull in the hand cage.
         "start_region": "any",
         "thumb_sector": 45.0,
-        # a pedestal under the cylinder, at the height of its base: small, so that the arm
-        # reaching around it from below (dorsal starts) does not run into its top
-        "table_radius": 0.1,
+        # a pedestal under the cylinder, at the height of its base [m], twice the cylinder's
+        # radius: the arm holding the grasp pose must clear it (scenarios/start.py checks
+        # SUPPORT_CLEARANCE). At 0.1 m the forearm at the grasp posture passed 2.4 mm above its
+        # rim and the servo arm ran into it on the way in every sampled failure (docs/results.md)
+        "table_radius": 0.06,
         # where the cylinder's centre stands [m] (world): "a cylindrical object is placed on a
         # tabletop ... we initialize the robot hand at various positions around" it (Sec. 6.4);
         # a place where the arm holds it at the grasp pose well inside its joint limits
@@ -53,12 +55,9 @@ class RolyPoly(Task):
 
     def place(self, draw: Draw) -> Placement | str:
         scenario, rng, centre, bottle = draw.scenario, draw.rng, draw.centre, draw.bottle
-        height = float(centre[2] - bottle.height / 2)
-        if not 0.6 < height < 1.3:
+        table = self.support(scenario, centre)
+        if not 0.6 < table.height < 1.3:
             return "object's base not 0.6-1.3 m above the floor (setup.start_distance)"
-        table = Table(
-            position=(float(centre[0]), float(centre[1])), height=height, radius=scenario.setup["table_radius"]
-        )
         angle = rng.uniform(0, 2 * np.pi)
         speed = rng.uniform(*scenario.setup["initial_speed"])
         velocity = speed * np.array([math.cos(angle), math.sin(angle), 0.0])
@@ -67,6 +66,12 @@ class RolyPoly(Task):
 
     def object_centre(self, scenario: Any) -> FloatArray | None:
         return np.asarray(scenario.setup["object_centre"], dtype=float)
+
+    def support(self, scenario: Any, centre: FloatArray) -> Table:
+        """The pedestal: centred under the cylinder, its top at the cylinder's base."""
+        height = float(centre[2] - scenario.bottle.height / 2)
+        radius = scenario.setup["table_radius"]
+        return Table(position=(float(centre[0]), float(centre[1])), height=height, radius=radius)
 
     def knocked_over(self, pose: FloatArray) -> bool:
         return not upright(pose)

@@ -191,10 +191,12 @@ def test_starts_are_drawn_in_the_requested_region(region: str, tmp_path: Path) -
 def test_the_roly_poly_stands_at_one_place_and_the_hand_starts_around_it(tmp_path: Path) -> None:
     """Sec. 6.4: the cylinder is placed on a table and the hand starts around it: every start
     has the object at setup.object_centre, the hand setup.start_distance from it on the side
-    drawn for the trial (both sides drawn), and no joint within START_MARGIN of a limit; a
-    place the arm cannot hold at the grasp pose, and D_0 starts on the dorsal side, are
-    refused, naming the field."""
+    drawn for the trial (both sides drawn), the whole hand above the table's top (Sec. 6.1:
+    "above the table"), and no joint within START_MARGIN of a limit; a place the arm cannot
+    hold at the grasp pose, a pedestal the arm grazes holding it, and D_0 starts on the dorsal
+    side, are refused, naming the field."""
     from fingerflow.robots.pinocchio_model import PinocchioRobot
+    from fingerflow.robots.plant import Plant
     from fingerflow.scenarios.start import START_MARGIN, draw_setup, hand_start_x
 
     scenario = scenario_from_dict(load_mapping(SHIPPED["roly_poly"]), SHIPPED["roly_poly"].parent, "roly_poly")
@@ -212,11 +214,20 @@ def test_the_roly_poly_stands_at_one_place_and_the_hand_starts_around_it(tmp_pat
         assert (x[2] >= 0) == (setup.side == "palmar")
         assert np.all(setup.q_arm >= lim.lower[:5] + START_MARGIN - 1e-9)
         assert np.all(setup.q_arm <= lim.upper[:5] - START_MARGIN + 1e-9)
+        plant = Plant(scenario.robot, setup.scene)
+        q = scenario.robot.home()
+        q[:5] = setup.q_arm
+        plant.reset(q)
+        hand = np.isin(plant.model.geom_bodyid, plant.index.hand_bodies)
+        assert setup.scene.table is not None and plant.data.geom_xpos[hand, 2].min() > setup.scene.table.height
         sides.add(setup.side)
     assert sides == {"palmar", "dorsal"}
     far = scenario_from_dict({"kind": "roly_poly", "setup": {"object_centre": [1.2, -0.4, 1.2]}}, tmp_path)
     with pytest.raises(ValueError, match=r"setup.object_centre \[1.2, -0.4, 1.2\]: the arm cannot hold"):
         draw_setup(far, 0, robot)
+    wide = scenario_from_dict({"kind": "roly_poly", "setup": {"table_radius": 0.1}}, tmp_path)
+    with pytest.raises(ValueError, match=r"setup.table_radius 0.1: the arm holding the grasp pose .* 2.4 mm"):
+        draw_setup(wide, 0, robot)
     cone = scenario_from_dict({"kind": "roly_poly", "setup": {"start_region": "cone"}}, tmp_path)
     with pytest.raises(ValueError, match=r"set setup.side: palmar"):
         for k in range(10):  # a dorsal trial among them
