@@ -152,8 +152,8 @@ def test_bad_study_fields_are_named(tmp_path: Path, cells: dict[str, Any], messa
 def test_an_unknown_study_or_scenario_is_named(tmp_path: Path) -> None:
     with pytest.raises(
         ValueError,
-        match=r"study .table9.: no such file, nor a shipped study \(shipped: grasp_pose, ladder, robots, table2, "
-        r"table3, table4\)",
+        match=r"study .table9.: no such file, nor a shipped study \(shipped: grasp_pose, ladder, perception, robots, "
+        r"table2, table3, table4\)",
     ):
         run_study("table9", tmp_path)
     with pytest.raises(ConfigError, match=r"scenario: no such scenario 'moon'"):
