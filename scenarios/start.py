@@ -225,8 +225,9 @@ def _posture_placing(
 
 def _check_grasp_reach(robot: PinocchioRobot, scenario: Scenario, centre: FloatArray) -> None:
     """Raise ``ValueError`` naming ``setup.object_centre`` unless the arm can hold the upright
-    object there at the grasp pose (``x*``, ``ᴴR_d``'s axis) within its limits (checked once
-    per scenario and process)."""
+    object there at the grasp pose (``x*``, ``ᴴR_d``'s axis) within its limits, and naming
+    ``setup.table_radius`` if, holding it, the robot passes within ``SUPPORT_CLEARANCE`` of the
+    kind's support (checked once per scenario and process)."""
     from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
 
     support = task_for(scenario.kind).support(scenario, centre)
