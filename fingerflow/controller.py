@@ -27,6 +27,7 @@ from fingerflow import kernel
 from fingerflow._checks import FloatArray, as_array, ready
 from fingerflow._yaml import ConfigError
 from fingerflow.extent import axis_offsets
+from fingerflow.fingers import ClosingFilter, finger_targets
 from fingerflow.flow import Region, semi_tangent_flow
 from fingerflow.hull import HandHull
 from fingerflow.orientation import co_stiffness, nearest_rotation
@@ -104,6 +105,16 @@ class FingerFlow:
     def hull(self, q_fingers: FloatArray) -> HandHull:
         """The hull posed at ``q_fingers``, inflated by the object radius (Eq. (A.13))."""
         return HandHull(self.params.hull, q_fingers, self.params.object_radius)
+
+    def closing_filter(self, period: float) -> ClosingFilter:
+        """The low-pass the fingers' ``ε`` passes through at the control period ``period`` [s]
+        (``closing_time_constant``; :class:`fingerflow.fingers.ClosingFilter`): feed it each
+        tick's :attr:`StepResult.closing` and send :meth:`finger_targets` of what it returns."""
+        return ClosingFilter(self.params.closing_time_constant, period)
+
+    def finger_targets(self, epsilon: float) -> FloatArray:
+        """``q_{f,r}`` [rad] of Eq. (32) for the closing ratio ``epsilon``."""
+        return finger_targets(epsilon, self.params.hand_cage, self.params.power_grasp)
 
     def object_flow(self, x: FloatArray, q_fingers: FloatArray) -> FloatArray:
         """``f_t(x)`` (3,) [m/s] of Eq. (18) for one object position ``x`` (3,) [m] in ``{H}``."""

@@ -1,5 +1,6 @@
 """The finger motion generator of Sec. 5: closing from the hand cage to the power grasp
-(Eq. (32)-(33), computed by :mod:`fingerflow.kernel`)."""
+(Eq. (32)-(33), computed by :mod:`fingerflow.kernel`), and the low-pass of ours on the closing
+ratio the fingers follow (:class:`ClosingFilter`)."""
 
 from __future__ import annotations
 
@@ -26,3 +27,48 @@ def finger_targets(epsilon: float, hand_cage: FloatArray, power_grasp: FloatArra
         float(epsilon), np.asarray(hand_cage, dtype=np.float64), np.asarray(power_grasp, dtype=np.float64)
     )
     return result
+
+
+class ClosingFilter:
+    """The closing ratio the fingers follow: ``ε`` of Eq. (33) through a first-order low-pass
+    of time constant ``τ_ε`` [s], sampled at the control period ``Δt`` [s] (ours):
+
+        ε_f(k) = ε_f(k-1) + (1 - exp(-Δt / τ_ε)) (ε(k) - ε_f(k-1)),   ε_f(0) = ε(0),
+
+    and ``q_{f,r} = ε_f q_{f,d} + (1 - ε_f) q_{f,o}`` (Eq. (32)). ``ε`` is a steep function of
+    the tracked position (``Q_f``), so the tracker's sample steps and noise reach the fingers
+    at once without it, and a grasped object pushed off ``x*`` by the closing itself opens
+    them (docs/results.md, "Version 0.6.0"). ``τ_ε = 0`` passes ``ε`` through (the paper).
+    ``ε_f`` stays in ``[0, 1]`` (a convex combination of values in it); a value that is not
+    finite leaves ``ε_f`` where it was.
+    """
+
+    def __init__(self, time_constant: float, period: float) -> None:
+        if not (np.isfinite(time_constant) and time_constant >= 0.0):
+            raise ValueError(f"time_constant: must be a finite number >= 0 [s], got {time_constant!r}")
+        if not (np.isfinite(period) and period > 0.0):
+            raise ValueError(f"period: must be a finite number > 0 [s], got {period!r}")
+        self.time_constant, self.period = float(time_constant), float(period)
+        self._gain = 1.0 if time_constant == 0.0 else -float(np.expm1(-period / time_constant))
+        self._value: float | None = None
+
+    @property
+    def value(self) -> float | None:
+        """``ε_f``, or ``None`` before the first :meth:`update`."""
+        return self._value
+
+    def update(self, epsilon: float) -> float:
+        """Advance one period with the closing ratio ``ε`` of this tick; return ``ε_f``."""
+        e = float(epsilon)
+        if not np.isfinite(e):
+            return 0.0 if self._value is None else self._value
+        e = min(max(e, 0.0), 1.0)
+        if self._value is None or self._gain == 1.0:
+            self._value = e
+        else:
+            self._value += self._gain * (e - self._value)
+        return self._value
+
+    def reset(self) -> None:
+        """Forget the past: the next :meth:`update` starts from its own ``ε``."""
+        self._value = None

@@ -73,8 +73,9 @@ def reach(
     """Run the loop from an object pose given in the initial hand frame ``{H}`` (the world).
 
     Args:
-        close_fingers: fingers track ``finger_targets`` (lag ``finger_time_constant`` [s];
-            ``0``: exactly) instead of holding the hand cage.
+        close_fingers: fingers track the targets of the filtered closing ratio
+            (:meth:`FingerFlow.closing_filter`; lag ``finger_time_constant`` [s], ``0``:
+            exactly) instead of holding the hand cage.
         caged_distance: [m] how close to ``x*`` the object counts as caged (default ``r_o``).
         half_length: [m] the object as the capsule of radius ``r_o`` about the segment of
             half-length ``half_length`` along its axis (``z``) through its centre
@@ -100,6 +101,7 @@ def reach(
     steps = round(duration / dt)
     every = max(1, round(0.005 / dt))
     cage = ff.hull(p.hand_cage) if half_length > 0.0 else None
+    closing = ff.closing_filter(dt)  # the ε the fingers follow
     for step in range(steps):
         x = hand_r.T @ (obj_p - hand_p)
         out = ff.step(x, hand_r.T @ obj_r, q)
@@ -124,7 +126,7 @@ def reach(
         hand_p = hand_p + hand_r @ v * dt
         hand_r = hand_r @ exp_so3(w * dt)
         if close_fingers:
-            q = q + (out.finger_targets - q) * follow
+            q = q + (ff.finger_targets(closing.update(out.closing)) - q) * follow
     x = hand_r.T @ (obj_p - hand_p)
     rel = hand_r.T @ obj_r @ p.desired_rotation.T
     cos = np.clip(0.5 * (np.trace(rel) - 1.0), -1.0, 1.0)

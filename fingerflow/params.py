@@ -51,6 +51,9 @@ class FingerFlowParams:
             cylinder, so ``ᴴR_d`` is taken up to a spin about that axis, the one nearest the
             object's; the hand then never chases the object's spin).
         finger_gain: ``Q_f`` diagonal [1/m²] (Eq. (33)).
+        closing_time_constant: ``τ_ε`` [s] of the first-order low-pass the fingers' ``ε``
+            passes through (:class:`fingerflow.fingers.ClosingFilter`; ours). ``0``: the
+            paper's law, ``ε`` of Eq. (33) as it is.
         hand_cage, power_grasp: ``q_{f,o}``, ``q_{f,d}`` [rad] (Eq. (32)).
         compensate_rotation: send ``v = -f_t(x) - ω × x`` instead of ``-f_t(x)``, so the
             object's motion relative to the turning hand is ``f_t`` (ours; paper: false).
@@ -68,6 +71,7 @@ class FingerFlowParams:
     stiffness: FloatArray
     object_symmetry: str
     finger_gain: FloatArray
+    closing_time_constant: float
     hand_cage: FloatArray
     power_grasp: FloatArray
     compensate_rotation: bool
@@ -82,6 +86,7 @@ class FingerFlowParams:
         for name, minimum, exclusive in (
             ("object_radius", 0.0, False),
             ("object_half_length", 0.0, False),
+            ("closing_time_constant", 0.0, False),
             ("max_linear_speed", 0.0, True),
             ("max_angular_speed", 0.0, True),
         ):
@@ -172,6 +177,7 @@ class FingerFlowParams:
             stiffness=f.raw("stiffness"),
             object_symmetry=f.raw("object_symmetry"),
             finger_gain=f.raw("finger_gain"),
+            closing_time_constant=f.raw("closing_time_constant"),
             hand_cage=_finger_vector(f, "hand_cage"),
             power_grasp=_finger_vector(f, "power_grasp"),
             compensate_rotation=f.raw("compensate_rotation"),

@@ -1,6 +1,9 @@
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
+import pytest
 
 from fingerflow import FingerFlow
 from fingerflow.fingers import closing_ratio, finger_targets
@@ -24,3 +27,58 @@ def test_targets_blend_cage_and_power_grasp(ff: FingerFlow) -> None:
     assert np.array_equal(finger_targets(1.0, p.hand_cage, p.power_grasp), p.power_grasp)
     assert np.allclose(p.hand_cage[:4], [-0.524, 0.524, 0.0, 0.0])  # Table D.9
     assert np.allclose(p.power_grasp[16:], [0.0, 0.7, 0.5, 0.5])
+
+
+def test_the_closing_filter_is_a_first_order_low_pass(ff: FingerFlow) -> None:
+    """ε_f(k) = ε_f(k-1) + (1 - e^{-Δt/τ}) (ε(k) - ε_f(k-1)): a unit step reaches 1 - 1/e
+    after τ, stays in [0, 1], ignores a non-finite ε, and τ = 0 passes ε through."""
+    from fingerflow.fingers import ClosingFilter
+
+    tau, dt = 0.1, 1e-3
+    f = ClosingFilter(tau, dt)
+    assert f.value is None
+    assert f.update(0.0) == 0.0  # starts at its first input
+    values = [f.update(1.0) for _ in range(round(tau / dt))]
+    assert abs(values[-1] - (1.0 - np.exp(-1.0))) < 1e-12
+    assert all(0.0 <= a < b <= 1.0 for a, b in itertools.pairwise(values))
+    before = f.value
+    assert f.update(float("nan")) == before and f.update(float("inf")) == before
+    assert f.update(5.0) <= 1.0 and f.update(-5.0) >= 0.0  # clipped to ε's range
+    f.reset()
+    assert f.update(0.3) == 0.3
+    through = ClosingFilter(0.0, dt)
+    assert [through.update(e) for e in (0.2, 0.9, 0.1)] == [0.2, 0.9, 0.1]
+    for bad in (-0.1, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="time_constant"):
+            ClosingFilter(bad, dt)
+    with pytest.raises(ValueError, match="period"):
+        ClosingFilter(tau, 0.0)
+    # the paper's law by default; the controller builds it from its parameters
+    assert ff.params.closing_time_constant == 0.0
+    assert ff.closing_filter(dt).time_constant == 0.0
+    assert np.array_equal(ff.finger_targets(0.25), finger_targets(0.25, ff.params.hand_cage, ff.params.power_grasp))
+
+
+def test_a_step_of_the_tracked_position_reaches_the_fingers_smoothly() -> None:
+    """With neoDavid's parameters, a 1 cm step of the object off x* (a 30 Hz sample) moves
+    the filtered ε by at most Δt/τ_ε of its jump per tick; unfiltered it jumps at once."""
+    from fingerflow.robots.load import load_spec
+
+    ff = FingerFlow(load_spec("neodavid").finger_flow)
+    q = ff.params.hand_cage
+    rotation = ff.params.desired_rotation
+    at, off = ff.attractor, ff.attractor + np.array([0.01, 0.0, 0.0])
+    f = ff.closing_filter(1e-3)
+    e0 = f.update(ff.step(at, rotation, q).closing)
+    raw = ff.step(off, rotation, q).closing
+    e1 = f.update(raw)
+    assert raw < e0 - 0.1  # the law itself jumps
+    assert 0.0 < e0 - e1 <= (e0 - raw) * 1e-3 / ff.params.closing_time_constant + 1e-12
+
+
+def test_shipped_closing_time_constant_follows_its_rule() -> None:
+    """neoDavid's τ_ε is half the flow's time constant, 1 / (2 a_1) (robots/neodavid/finger_flow.yaml)."""
+    from fingerflow.robots.load import load_spec
+
+    p = load_spec("neodavid").finger_flow
+    assert p.closing_time_constant == pytest.approx(1.0 / (2.0 * p.flow.a1))

@@ -16,6 +16,7 @@ desired_rotation:                # ᴴR_d = R_x(π/2)
 stiffness: [20.0, 20.0, 20.0]    # K of Eq. (20) [1/s] (not in the paper: ours)
 object_symmetry: none            # none (the paper: Eq. (20) to R_d exactly) | axis (ours: a cylinder, any spin about its axis)
 finger_gain: [80.0, 1.0, 260.0]  # Q_f of Eq. (33) [1/m^2]
+closing_time_constant: 0.0       # τ_ε [s] of the low-pass on ε (ours; the paper: 0, Eq. (33) as it is)
 hand_cage:                       # q_{f,o} [rad]
   thumb:  [-0.524, 0.524, 0.0, 0.0]
   index:  [0.0, 0.524, 0.0, 0.0]
