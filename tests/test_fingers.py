@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from fingerflow import FingerFlow
+from fingerflow._yaml import ConfigError
 from fingerflow.fingers import closing_ratio, finger_targets
 
 
@@ -60,11 +61,13 @@ def test_the_closing_filter_is_a_first_order_low_pass(ff: FingerFlow) -> None:
 
 
 def test_a_step_of_the_tracked_position_reaches_the_fingers_smoothly() -> None:
-    """With neoDavid's parameters, a 1 cm step of the object off x* (a 30 Hz sample) moves
-    the filtered ε by at most Δt/τ_ε of its jump per tick; unfiltered it jumps at once."""
+    """With neoDavid's parameters and τ_ε = 0.1 s, a 1 cm step of the object off x* (a 30 Hz
+    sample) moves the filtered ε by at most Δt/τ_ε of its jump per tick; the law itself jumps."""
     from fingerflow.robots.load import load_spec
 
-    ff = FingerFlow(load_spec("neodavid").finger_flow)
+    shipped = load_spec("neodavid").finger_flow
+    assert shipped.closing_time_constant == 0.0  # the paper's law is shipped (finger_flow.yaml)
+    ff = FingerFlow(shipped.with_changes(closing_time_constant=0.1))
     q = ff.params.hand_cage
     rotation = ff.params.desired_rotation
     at, off = ff.attractor, ff.attractor + np.array([0.01, 0.0, 0.0])
@@ -73,12 +76,6 @@ def test_a_step_of_the_tracked_position_reaches_the_fingers_smoothly() -> None:
     raw = ff.step(off, rotation, q).closing
     e1 = f.update(raw)
     assert raw < e0 - 0.1  # the law itself jumps
-    assert 0.0 < e0 - e1 <= (e0 - raw) * 1e-3 / ff.params.closing_time_constant + 1e-12
-
-
-def test_shipped_closing_time_constant_follows_its_rule() -> None:
-    """neoDavid's τ_ε is half the flow's time constant, 1 / (2 a_1) (robots/neodavid/finger_flow.yaml)."""
-    from fingerflow.robots.load import load_spec
-
-    p = load_spec("neodavid").finger_flow
-    assert p.closing_time_constant == pytest.approx(1.0 / (2.0 * p.flow.a1))
+    assert 0.0 < e0 - e1 <= (e0 - raw) * 1e-3 / 0.1 + 1e-12
+    with pytest.raises(ConfigError, match="closing_time_constant"):
+        shipped.with_changes(closing_time_constant=-1.0)

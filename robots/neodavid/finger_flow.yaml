@@ -24,13 +24,13 @@ desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846, 0.323615577118
 #   --object-height 0.2 --starts 30 --choose`, FILE with Table D.9's Q_f) picks
 #   diag(2560, 2560, 1040) over Table D.9's diag(80, 1, 260).
 finger_gain: [2560.0, 2560.0, 1040.0]
-# - τ_ε, the low-pass on ε (ours; the paper's law is `closing_time_constant: 0`): with this
-#   steep Q_f the 30 Hz tracker's steps and noise reach the fingers at once, and a grasped
-#   object the closing pushes 1-2 cm off x* reopens them. The rule: half the flow's time
-#   constant, τ_ε = 1 / (2 a_1) = 0.1 s, so the fingers lag the approach (which converges at
-#   the rate a_1) by at most half its time constant while a 30 Hz step reaches them at 5 %.
-#   Arm, shipped tracker: 71 -> 90 grasped of 100 (docs/results.md, "Version 0.6.0").
-closing_time_constant: 0.1
+# - τ_ε of the low-pass on ε (ours, `closing_time_constant`; the core's default 0, the paper's
+#   law, is kept). Measured on the arm with the shipped tracker (docs/results.md, "The closing
+#   ratio the fingers follow"): 0.1 s grasps the roly-poly 90 of 100 against 71 (p = 1.6e-4)
+#   but holds the tabletop's bottle 4 of 50 against 17 and the swinging bottle 0 against 11;
+#   33 ms grasps the roly-poly 86, the tabletop's 9 and the swinging bottle 1 of 32. A lag on
+#   the closing helps where the fingers close too early and costs where the object passes
+#   through the cage fast.
 # - x* of Eq. (3): with the hull inflated by r_o (hull.yaml) the extended palm's top lies r_o
 #   above the palm (at -0.005 m), where Table D.9's x*3 = 0.02 m lies for the paper's 5 cm
 #   bottle; x*3 = 0.03 m lies outside the hull in the cage and in the power grasp for objects
