@@ -22,7 +22,11 @@ desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846, 0.323615577118
 # - Q_f of Eq. (33): the rule of Sec. 5 ("the object enters the hand cage before the fingers
 #   close") with this hand's real fingers (`fingerflow robot closing neodavid --params FILE
 #   --object-height 0.2 --starts 30 --choose`, FILE with Table D.9's Q_f) picks
-#   diag(2560, 2560, 1040) over Table D.9's diag(80, 1, 260).
+#   diag(2560, 2560, 1040) over Table D.9's diag(80, 1, 260) (0.3.0). At 0.6.0 the same command
+#   picks diag(5120, 5120, 16640): the shipped gain's check fails at its first start (the
+#   closing hull reaches the capsule before it is caged). The shipped gain is kept, the one every
+#   closed-loop figure since 0.3.0 was measured with; when the check moved is not traced (issue
+#   13; docs/results.md: the rule's own gains need exact perception).
 finger_gain: [2560.0, 2560.0, 1040.0]
 # - τ_ε of the low-pass on ε (ours, `closing_time_constant`; the core's default 0, the paper's
 #   law, is kept). Measured on the arm with the shipped tracker (docs/results.md, "The closing
