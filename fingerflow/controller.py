@@ -27,7 +27,7 @@ from fingerflow import kernel
 from fingerflow._checks import FloatArray, as_array, ready
 from fingerflow._yaml import ConfigError
 from fingerflow.extent import axis_offsets
-from fingerflow.fingers import ClosingFilter
+from fingerflow.fingers import ClosingFilter, finger_targets
 from fingerflow.flow import Region, semi_tangent_flow
 from fingerflow.hull import HandHull
 from fingerflow.orientation import co_stiffness, nearest_rotation
@@ -114,8 +114,7 @@ class FingerFlow:
 
     def finger_targets(self, epsilon: float) -> FloatArray:
         """``q_{f,r}`` [rad] of Eq. (32) for the closing ratio ``epsilon``."""
-        result: FloatArray = kernel.finger_targets(float(epsilon), self.params.hand_cage, self.params.power_grasp)
-        return result
+        return finger_targets(epsilon, self.params.hand_cage, self.params.power_grasp)
 
     def object_flow(self, x: FloatArray, q_fingers: FloatArray) -> FloatArray:
         """``f_t(x)`` (3,) [m/s] of Eq. (18) for one object position ``x`` (3,) [m] in ``{H}``."""

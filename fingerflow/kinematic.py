@@ -126,7 +126,9 @@ def reach(
         hand_p = hand_p + hand_r @ v * dt
         hand_r = hand_r @ exp_so3(w * dt)
         if close_fingers:
-            q = q + (ff.finger_targets(closing.update(out.closing)) - q) * follow
+            epsilon = closing.update(out.closing)
+            targets = out.finger_targets if epsilon == out.closing else ff.finger_targets(epsilon)
+            q = q + (targets - q) * follow
     x = hand_r.T @ (obj_p - hand_p)
     rel = hand_r.T @ obj_r @ p.desired_rotation.T
     cos = np.clip(0.5 * (np.trace(rel) - 1.0), -1.0, 1.0)

@@ -77,32 +77,31 @@ class Trial:
         self._plan = (np.eye(4), 0.0)  # the hand's pose and the time an open-loop plan starts
         self._fingers = ff.params.hand_cage.copy()
         self._closing = ff.closing_filter(self.dt)  # the ε the fingers follow (closing_time_constant)
-        self._closing_ratio = 0.0
         self.start_height = float(plant.body_pose("bottle")[2, 3])
         held = np.array(setup.scene.bottle.position) if setup.scene.bottle else np.zeros(3)
         self.episode = Episode(scenario, plant, self.dt, list(setup.pushes), list(setup.holder_path), held)
 
     def tick(self) -> Tick:
         """Perceive, control and command once (the plant is not stepped)."""
-        plant, carrier, t, ff = self.plant, self.carrier, self.plant.time, self.ff
+        plant, carrier, t = self.plant, self.carrier, self.plant.time
         truth = plant.body_pose("bottle")
         speed = float(np.linalg.norm(plant.body_velocity()))
         self.tracker.observe(t, self._to_camera @ truth)
         estimate = self.tracker.estimate(t)
         hand, q_fingers = carrier.hand_pose(), carrier.q_fingers()
         x_true = hand[:3, :3].T @ (truth[:3, 3] - hand[:3, 3])
-        out, x = None, x_true
+        out, x, closing = None, x_true, 0.0
         if estimate.pose is not None:
             seen = self._camera @ estimate.pose
             x = hand[:3, :3].T @ (seen[:3, 3] - hand[:3, 3])
             out = self._control(t, hand, x, hand[:3, :3].T @ seen[:3, :3], q_fingers, estimate.velocity)
-            self._closing_ratio = self._closing.update(out.closing)
-            self._fingers = ff.finger_targets(self._closing_ratio)
+            closing = self._closing.update(out.closing)
+            # the step's own targets wherever the filter leaves ε as it is (τ_ε = 0: every tick)
+            self._fingers = out.finger_targets if closing == out.closing else self.ff.finger_targets(closing)
         torques = plant.finger_torques(self._torque_body)
         twist, free = (None, None) if out is None else (out.hand_twist, out.free_axis)
         phase = carrier.command(t, twist, x, self._fingers, torques, free)
         touch = plant.hand_touch(self._bottle) if phase is Phase.APPROACH else None
-        closing = self._closing_ratio if out is not None else 0.0
         return Tick(t, truth, speed, hand, q_fingers, x_true, x, out is not None, out, torques, phase, closing, touch)
 
     def _control(
