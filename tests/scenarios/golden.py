@@ -1,13 +1,22 @@
 """Reference trials for the trial loop's refactorings: rows and trajectory digests of a few
 short trials of every kind, controller and carrier, written by the code of their day
 (``python -m tests.scenarios.golden`` rewrites ``data/golden.json``; do that only when a
-change is meant to alter the outcomes, and say so)."""
+change is meant to alter the outcomes, and say so).
+
+A trial with contacts is chaotic: rounding that differs between machines (another CPU's
+numba code and BLAS kernels, another numpy) grows into other rows within seconds (an 8 s
+trial's joints moved by O(1) between two machines, the same code and pins). So the file
+also holds each trial's first ``EARLY`` seconds (before any contact), which every machine
+must reproduce to ``EARLY_TOLERANCE``, and the fingerprint of the machine that wrote it, on
+which alone the whole rows are compared (to 1e-12)."""
 
 from __future__ import annotations
 
 import json
+import platform
 import sys
 import tempfile
+from importlib.metadata import version
 from pathlib import Path
 from typing import Any
 
@@ -36,17 +45,36 @@ CASES: dict[str, dict[str, Any]] = {
 ROLY_POLY = {"controller": {"finger_flow": {"attractor": [0.0, 0.0, 0.03]}}}
 DURATION = 2.0
 TRIALS = (0, 1)
+EARLY = 0.3  # [s]: the start of every trial, before any contact
+EARLY_TOLERANCE = 1e-9  # relative, on any machine
+
+
+def fingerprint() -> dict[str, str]:
+    """What the rounding of a trial depends on: the CPU and the numerical libraries."""
+    cpu = platform.processor()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": cpu, "machine": platform.machine()} | {
+        name: version(name) for name in ("numpy", "numba", "mujoco", "pin", "daqp")
+    }
 
 
 def trials(name: str) -> tuple[int, ...]:
     return (0,) if name.startswith("long_") else TRIALS
 
 
-def digest(arrays: Any) -> dict[str, list[float]]:
-    """Per saved array: its sum, sum of squares, first and last rows (flattened)."""
+def digest(arrays: Any, until: float | None = None) -> dict[str, list[float]]:
+    """Per saved array (its samples up to ``until`` [s] if given): its sum, sum of squares,
+    first and last rows (flattened)."""
     out: dict[str, list[float]] = {}
+    keep = slice(None) if until is None else np.asarray(arrays["t"]) <= until + 1e-9
     for key in ("t", "q", "object", "hand", "x", "twist", "closing"):
-        a = np.asarray(arrays[key], dtype=float)
+        a = np.asarray(arrays[key], dtype=float)[keep]
         out[key] = [float(a.sum()), float((a * a).sum()), *a[0].ravel().tolist(), *a[-1].ravel().tolist()]
     return out
 
@@ -60,13 +88,13 @@ def run_case(name: str, trial: int) -> dict[str, Any]:
         row = dict(run_trial(scenario, trial, Path(folder)))
         row.pop("wall_s")
         with np.load(Path(folder) / f"trial_{trial:05d}.npz") as saved:
-            return {"row": json.loads(json.dumps(row)), "digest": digest(saved)}
+            return {"row": json.loads(json.dumps(row)), "digest": digest(saved), "early": digest(saved, EARLY)}
 
 
 def main() -> int:
     FILE.parent.mkdir(parents=True, exist_ok=True)
     out = {f"{name}/{trial}": run_case(name, trial) for name in CASES for trial in trials(name)}
-    FILE.write_text(json.dumps(out, indent=1, sort_keys=True) + "\n")
+    FILE.write_text(json.dumps({"machine": fingerprint(), "trials": out}, indent=1, sort_keys=True) + "\n")
     print(f"wrote {FILE} ({len(out)} trials)")
     return 0
 

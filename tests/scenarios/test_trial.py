@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -257,32 +258,53 @@ def test_the_objects_velocity_fed_forward_changes_the_hands_motion(tmp_path: Pat
     assert a["start_x"] == b["start_x"] and a["closest_distance"] != b["closest_distance"]
 
 
-def _close(a: object, b: object, path: str = "") -> None:
-    """Equal, floats to 1e-12 relative (JSON's round trip), at every depth."""
+def _close(a: object, b: object, path: str = "", tolerance: float = 1e-12) -> None:
+    """Equal, floats to ``tolerance`` relative (1e-12: JSON's round trip), at every depth."""
     if isinstance(a, float) and isinstance(b, float):
-        assert a == b or abs(a - b) <= 1e-12 * max(abs(a), abs(b), 1.0), (path, a, b)
+        assert a == b or abs(a - b) <= tolerance * max(abs(a), abs(b), 1.0), (path, a, b)
     elif isinstance(a, dict) and isinstance(b, dict):
         assert sorted(a) == sorted(b), (path, sorted(set(a) ^ set(b)))
         for key in a:
-            _close(a[key], b[key], f"{path}.{key}")
+            _close(a[key], b[key], f"{path}.{key}", tolerance)
     elif isinstance(a, list) and isinstance(b, list):
         assert len(a) == len(b), path
         for i, (x, y) in enumerate(zip(a, b, strict=True)):
-            _close(x, y, f"{path}[{i}]")
+            _close(x, y, f"{path}[{i}]", tolerance)
     else:
         assert a == b, (path, a, b)
 
 
-def test_the_loop_gives_the_reference_rows_and_trajectories() -> None:
-    """Issue 17: refactoring the trial (tasks, observers, the loop) must not move a row: every
-    kind, controller and carrier, against rows and trajectory digests written before
-    (tests/scenarios/golden.py)."""
+@pytest.fixture(scope="module")
+def golden() -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
+    """The reference file, the writing machine's fingerprint and this run's trials."""
     import json
 
     from tests.scenarios.golden import CASES, FILE, run_case, trials
 
     reference = json.loads(FILE.read_text())
-    assert sorted(reference) == sorted(f"{name}/{k}" for name in CASES for k in trials(name))
+    assert sorted(reference["trials"]) == sorted(f"{name}/{k}" for name in CASES for k in trials(name))
+    runs = {key: run_case(key.split("/")[0], int(key.split("/")[1])) for key in reference["trials"]}
+    return reference["trials"], reference["machine"], runs
+
+
+def test_every_machine_gives_the_reference_trials_start(golden: tuple[dict[str, Any], ...]) -> None:
+    """Issue 17: refactoring the trial (tasks, observers, the loop) must not move a row. The
+    first ``EARLY`` seconds of every kind, controller and carrier, against digests written
+    before (tests/scenarios/golden.py), on any machine."""
+    from tests.scenarios.golden import EARLY_TOLERANCE
+
+    reference, _, runs = golden
     for key, expected in reference.items():
-        name, trial = key.split("/")
-        _close(run_case(name, int(trial)), expected, key)
+        _close(runs[key]["early"], expected["early"], f"{key}.early", EARLY_TOLERANCE)
+
+
+def test_the_writing_machine_gives_the_reference_rows_and_trajectories(golden: tuple[dict[str, Any], ...]) -> None:
+    """The whole rows and trajectories, on a machine with the fingerprint of the one that wrote
+    them (elsewhere a contact trial's rounding grows into other rows: golden.py)."""
+    from tests.scenarios.golden import fingerprint
+
+    reference, machine, runs = golden
+    if machine != fingerprint():
+        pytest.skip(f"written on {machine}, this is {fingerprint()}: only the trials' starts compare")
+    for key, expected in reference.items():
+        _close(runs[key], expected, key)
