@@ -16,8 +16,10 @@ joint gets exactly zero. With ``J = [J_v; J_ω]`` the Jacobian of ``{H}`` in its
 3. posture, below both: ``w_p |q̇ - K_p (q_pref - q)|²``, plus damping ``λ |q̇|²``;
 
 subject to the joint limits over one control period, ``q_min + m ≤ q + q̇ dt ≤ q_max - m``
-(a joint already inside the margin may stay, not go deeper), and ``|q̇| ≤ q̇_max``: one QP in
-``[q̇; s]`` per tick. Its mode is ``exact`` (``s = 1``, no limit active), ``limited``
+(a joint already inside the margin may stay, not go deeper), ``|q̇| ≤ q̇_max`` and, where the
+robot names its body (``robot.yaml`` ``frames.body``), the velocity dampers that keep the
+arm's links off it (:mod:`fingerflow.controllers.body_clearance`): one QP in ``[q̇; s]`` per
+tick. Its mode is ``exact`` (``s = 1``, no limit active), ``limited``
 (``s = 1``, some limit active) or ``scaled`` (``s < 1``). A limit can block the flow's
 direction outright (``s`` near 0: the hand would stall against it); below ``s_min`` the IK
 also solves the *soft* QP, translation weighted ``w_t = 10³`` instead of exact, and takes it
@@ -39,9 +41,10 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 from fingerflow.controllers import ik_kernel
+from fingerflow.controllers.body_clearance import BodyClearance
 from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams
-from fingerflow.controllers.qp import QPSolver, make_solver
-from fingerflow.robots.pinocchio_model import PinocchioRobot
+from fingerflow.controllers.qp import QP, QPSolver, make_solver
+from fingerflow.robots.pinocchio_model import PinocchioRobot, load_geometry
 
 from fingerflow._checks import FloatArray, as_array, ready
 
@@ -88,15 +91,21 @@ class ArmModel:
         model = robot.full.model
         reference = robot.full.to_pin(spec.home())
         lock = [model.getJointId(n) for n in spec.full_joints if n not in self.active]
-        self.model = pin.buildReducedModel(model, lock, reference)
+        self.geometry: pin.GeometryModel | None = None  # collision geometry, where the robot names its body
+        if spec.body_links:
+            full_geometry = load_geometry(spec, model, pin.COLLISION)
+            self.model, self.geometry = pin.buildReducedModel(model, full_geometry, lock, reference)
+        else:
+            self.model = pin.buildReducedModel(model, lock, reference)
+        self.full_model = model
         self.data = self.model.createData()
         link = spec.frames.get(frame, frame)
         if not self.model.existFrame(link):
             raise ValueError(f"frame {frame!r} is unknown to robot {spec.name!r}")
         self.frame = int(self.model.getFrameId(link))
         order = [self.model.joints[self.model.getJointId(n)].idx_q for n in self.active]
-        self._order = np.array(order)
-        self._in_order = bool(np.array_equal(self._order, np.arange(len(order))))
+        self.order = np.array(order)
+        self._in_order = bool(np.array_equal(self.order, np.arange(len(order))))
         self.n = len(self.active)
         lim = robot.limits()
         index = [spec.full_joints.index(n) for n in self.active]
@@ -113,12 +122,12 @@ class ArmModel:
     def model_configuration(self, q: FloatArray) -> FloatArray:
         """``q`` (``active`` order) as this Pinocchio model's configuration vector."""
         q_pin = np.empty(self.n)
-        q_pin[self._order] = q
+        q_pin[self.order] = q
         return q_pin
 
     def active_order(self, values: FloatArray) -> FloatArray:
         """A vector in this Pinocchio model's order (a configuration, a velocity) in ``active`` order."""
-        out: FloatArray = np.asarray(values)[self._order]
+        out: FloatArray = np.asarray(values)[self.order]
         return out
 
     def jacobian(self, q: FloatArray) -> FloatArray:
@@ -127,7 +136,7 @@ class ArmModel:
             jac: FloatArray = pin.computeFrameJacobian(self.model, self.data, q, self.frame, pin.LOCAL)
             return jac
         jac = pin.computeFrameJacobian(self.model, self.data, self.model_configuration(q), self.frame, pin.LOCAL)
-        out: FloatArray = jac[:, self._order]
+        out: FloatArray = jac[:, self.order]
         return out
 
 
@@ -192,10 +201,19 @@ class DifferentialIK(ArmIK):
         if n < 4:
             raise ValueError(f"the IK needs at least 4 active joints (3 for the translation), got {n}")
         self.solver_name = self.params.solver
-        self._qp: QPSolver = make_solver(self.params.solver, n + 1, 3)
-        self._soft: QPSolver = make_solver(self.params.solver, n, 0)
-        self._no_rows, self._no_values = np.zeros((0, n)), np.zeros(0)
         p = self.params
+        spec = robot.spec
+        self.clearance: BodyClearance | None = None
+        if self.arm.geometry is not None:
+            self.clearance = BodyClearance(
+                self.arm.model, self.arm.geometry, self.arm.full_model, spec.arm_joints, spec.body_links,
+                self.arm.order, p.body_clearance, p.body_influence, p.body_approach_speed,
+            )  # fmt: skip
+        k = 0 if self.clearance is None else self.clearance.k
+        self._qp: QPSolver = make_solver(self.params.solver, n + 1, 3, k)
+        self._soft: QPSolver = make_solver(self.params.solver, n, 0, k)
+        self._no_rows, self._no_values = np.zeros((0, n)), np.zeros(0)
+        self._g, self._h = np.zeros((k, n + 1)), np.full(k, np.inf)  # the body's rows in [q̇; s]
         self._reg2 = 2.0 * (p.posture_weight + p.damping) * np.eye(n)
         self._hess = np.zeros((n + 1, n + 1))
         self._hess[n, n] = 2.0  # s ∈ [0, 1] with pull w_s ≫ 1: at its bound 1 whenever feasible
@@ -212,6 +230,10 @@ class DifferentialIK(ArmIK):
         self._rows = np.zeros((3, n + 1))
         self._zero3 = np.zeros(3)
         self._box = limit_box(self.arm, p)
+        # the two QPs, refilled in place each tick: [q̇; s] with J_v q̇ - s v = 0, and the soft one in q̇
+        self._main = QP(self._hess, self._grad, self._rows, self._zero3, self._g, self._h, self._lower, self._upper)
+        self._slide = QP(self._hess[:n, :n], self._grad[:n], self._no_rows, self._no_values, self._g[:, :n], self._h,
+                         self._lower[:n], self._upper[:n])  # fmt: skip
         self.counts: Counter[str] = Counter()
 
     @property
@@ -259,8 +281,11 @@ class DifferentialIK(ArmIK):
             return self._bad_input()
         j_v, v = jac[:3], twist[:3]
         lower, upper = lower_s[:n], upper_s[:n]
+        g, h = self._g, self._h
+        if self.clearance is not None:
+            self.clearance.rows(self.arm.model_configuration(q), g[:, :n], h)
         velocity, scale, mode = None, float("nan"), "fallback"
-        x = self._qp.solve(hess, grad, rows, self._zero3, lower_s, upper_s)
+        x = self._qp.solve(self._main)
         if x is not None and x.shape == (n + 1,):
             solved, scale, code = ik_kernel.finish(x, jac, twist, self._qp.exact, lower, upper)
             if code >= 0:
@@ -272,7 +297,8 @@ class DifferentialIK(ArmIK):
             # the flow's direction is (nearly) blocked: slide along the limits instead
             soft_hess = hess[:n, :n] + (2.0 * TRANSLATION_WEIGHT) * (j_v.T @ j_v)
             soft_grad = grad[:n] - (2.0 * TRANSLATION_WEIGHT) * (j_v.T @ v)
-            y = self._soft.solve(soft_hess, soft_grad, self._no_rows, self._no_values, lower, upper)
+            self._slide.P, self._slide.c = soft_hess, soft_grad
+            y = self._soft.solve(self._slide)
             progress = float(v @ (j_v @ y)) if y is not None and y.shape == (n,) else -math.inf
             if velocity is None or progress > (scale + 1e-6) * float(v @ v):
                 velocity, mode = y, "soft"

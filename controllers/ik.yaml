@@ -9,3 +9,7 @@ limit_margin: 0.02         # stay this far inside the position limits [rad]
 velocity_scale: 1.0        # share of the URDF velocity limits the IK may use
 singular_value_min: 1.0e-4 # below it the translational Jacobian counts as singular [m/rad]
 scale_min: 0.05           # below this share of the flow's translation (a limit blocks it), also try the soft QP
+# The arm's links kept off the robot's own body, where robot.yaml names it (frames.body; controllers/body_clearance.py):
+body_clearance: 0.01       # d_s: the distance kept [m]
+body_influence: 0.06       # d_i: pairs closer than this constrain the arm [m]
+body_approach_speed: 0.3   # xi: the approach speed allowed at d_i, falling to 0 at d_s [m/s]

@@ -39,6 +39,9 @@ class IKParams:
     velocity_scale: float
     singular_value_min: float
     scale_min: float
+    body_clearance: float
+    body_influence: float
+    body_approach_speed: float
 
     @staticmethod
     def default() -> IKParams:
@@ -73,6 +76,10 @@ class IKParams:
             raise ConfigError(f"solver: must be a solver name, got {self.solver!r}")
         for name, (minimum, exclusive, maximum) in _IK_BOUNDS.items():
             object.__setattr__(self, name, check_number(name, getattr(self, name), minimum, exclusive, maximum))
+        if self.body_clearance >= self.body_influence:
+            raise ConfigError(
+                f"body_influence: must exceed body_clearance ({self.body_clearance!r} m), got {self.body_influence!r}"
+            )
 
 
 # (minimum, exclusive, maximum) of each number of IKParams
@@ -86,6 +93,9 @@ _IK_BOUNDS: dict[str, tuple[float, bool, float | None]] = {
     "velocity_scale": (0.0, True, 1.0),
     "singular_value_min": (0.0, True, None),
     "scale_min": (0.0, False, 1.0),
+    "body_clearance": (0.0, False, None),
+    "body_influence": (0.0, True, None),
+    "body_approach_speed": (0.0, False, None),
 }
 
 

@@ -7,13 +7,15 @@
 * ``qpsolvers:<name>``: any solver ``qpsolvers`` offers (``qpsolvers:quadprog``, ...),
   which rebuilds its problem every call.
 
-Each solves ``min ½ xᵀP x + cᵀx  s.t.  A x = b,  lb ≤ x ≤ ub`` and returns ``None`` when the
-solver fails or finds the problem infeasible.
+Each solves ``min ½ xᵀP x + cᵀx  s.t.  A x = b,  G x ≤ h,  lb ≤ x ≤ ub`` (``m`` equality and
+``k`` inequality rows, fixed per solver; an entry ``+inf`` of ``h`` leaves its row free) and
+returns ``None`` when the solver fails or finds the problem infeasible.
 """
 
 from __future__ import annotations
 
 import warnings
+from dataclasses import dataclass
 from typing import Protocol
 
 import daqp
@@ -29,36 +31,52 @@ from fingerflow._checks import FloatArray
 warnings.filterwarnings("ignore", category=SparseConversionWarning)
 
 
+@dataclass
+class QP:
+    """``min ½ xᵀP x + cᵀx  s.t.  A x = b,  G x ≤ h,  lb ≤ x ≤ ub`` (module docstring): the
+    arrays a solver reads, set once by its owner and refilled in place (or replaced) per
+    solve; ``A`` and ``G`` may have no rows."""
+
+    P: FloatArray
+    c: FloatArray
+    A: FloatArray
+    b: FloatArray
+    G: FloatArray
+    h: FloatArray
+    lb: FloatArray
+    ub: FloatArray
+
+
 class QPSolver(Protocol):
     name: str
     exact: bool  # equalities hold to rounding (active-set solvers), not to a tolerance
 
-    def solve(
-        self, P: FloatArray, c: FloatArray, A: FloatArray, b: FloatArray, lb: FloatArray, ub: FloatArray
-    ) -> FloatArray | None:
+    def solve(self, qp: QP) -> FloatArray | None:
         """Solve; ``None`` if the solver fails or the problem is infeasible."""
         ...
 
 
 class OsqpSolver:
-    """OSQP set up once for ``n`` variables and ``m`` dense equality rows (plus the bounds)."""
+    """OSQP set up once for ``n`` variables, ``m`` dense equality and ``k`` dense inequality
+    rows (plus the bounds)."""
 
     name = "osqp"
     exact = False
 
-    def __init__(self, n: int, m: int, eps: float = 1e-7) -> None:
-        self.n, self.m = n, m
+    def __init__(self, n: int, m: int, k: int = 0, eps: float = 1e-7) -> None:
+        self.n, self.m, self.k = n, m, k
         cols, rows = np.tril_indices(n)  # upper-triangle entries in CSC (column-major) order
         self._p_index = (rows, cols)
-        self._a = np.vstack([np.ones((m, n)), np.eye(n)])
-        self._a_mask = np.vstack([np.ones((m, n), dtype=bool), np.eye(n, dtype=bool)]).ravel(order="F")
+        self._a = np.vstack([np.ones((m + k, n)), np.eye(n)])
+        self._a_mask = np.vstack([np.ones((m + k, n), dtype=bool), np.eye(n, dtype=bool)]).ravel(order="F")
+        self._free = np.full(k, -np.inf)
         self._solver = osqp.OSQP()
         self._solver.setup(
             sp.csc_matrix(np.triu(np.ones((n, n)))),
             np.zeros(n),
             sp.csc_matrix(self._a),
-            -np.ones(m + n),
-            np.ones(m + n),
+            -np.ones(m + k + n),
+            np.ones(m + k + n),
             verbose=False,
             eps_abs=eps,
             eps_rel=eps,
@@ -68,13 +86,15 @@ class OsqpSolver:
         )
         self._solved = int(osqp.SolverStatus.OSQP_SOLVED)
 
-    def solve(
-        self, P: FloatArray, c: FloatArray, A: FloatArray, b: FloatArray, lb: FloatArray, ub: FloatArray
-    ) -> FloatArray | None:
-        self._a[: self.m] = A
+    def solve(self, qp: QP) -> FloatArray | None:
+        P, c, A, b, G, h, lb, ub = qp.P, qp.c, qp.A, qp.b, qp.G, qp.h, qp.lb, qp.ub
+        m = self.m
+        self._a[:m] = A
+        self._a[m : m + self.k] = G
         ax = self._a.ravel(order="F")[self._a_mask]
+        lower, upper = np.concatenate([b, self._free, lb]), np.concatenate([b, h, ub])
         try:
-            self._solver.update(q=c, l=np.concatenate([b, lb]), u=np.concatenate([b, ub]), Px=P[self._p_index], Ax=ax)
+            self._solver.update(q=c, l=lower, u=upper, Px=P[self._p_index], Ax=ax)
             result = self._solver.solve(raise_error=False)
         except Exception:  # a solver's own failure must not leave the control loop
             return None
@@ -85,27 +105,38 @@ class OsqpSolver:
 
 
 class DaqpSolver:
-    """DAQP through its own API: simple bounds first, then the rows of ``A`` as equalities."""
+    """DAQP through its own API: simple bounds first, then the rows of ``A`` as equalities,
+    then those of ``G`` with a finite ``h`` as inequalities (a free row is not passed)."""
 
     name = "daqp"
     exact = True
 
-    def __init__(self, n: int, m: int) -> None:
-        self.n = n
-        self._sense = np.r_[np.zeros(n), np.full(m, 5)].astype(np.intc)  # 5: equality (DAQP's code)
-        self._upper, self._lower = np.zeros(n + m), np.zeros(n + m)
+    def __init__(self, n: int, m: int, k: int = 0) -> None:
+        self.n, self.m, self.k = n, m, k
+        self._sense = np.r_[np.zeros(n), np.full(m, 5), np.zeros(k)].astype(np.intc)  # 5: equality (DAQP's code)
+        self._upper, self._lower = np.zeros(n + m + k), np.zeros(n + m + k)
+        self._lower[n + m :] = -np.inf
+        self._rows = np.zeros((m + k, n))
 
-    def solve(
-        self, P: FloatArray, c: FloatArray, A: FloatArray, b: FloatArray, lb: FloatArray, ub: FloatArray
-    ) -> FloatArray | None:
-        n, upper, lower = self.n, self._upper, self._lower
-        upper[:n], upper[n:], lower[:n], lower[n:] = ub, b, lb, b
+    def solve(self, qp: QP) -> FloatArray | None:
+        P, c, A, b, G, h, lb, ub = qp.P, qp.c, qp.A, qp.b, qp.G, qp.h, qp.lb, qp.ub
+        n, m, upper, lower, sense = self.n, self.m, self._upper, self._lower, self._sense
+        upper[:n], upper[n : n + m], lower[:n], lower[n : n + m] = ub, b, lb, b
+        used = n + m
+        if self.k:
+            bound = np.flatnonzero(h < np.inf)
+            if bound.size:
+                rows = self._rows[: m + bound.size]
+                rows[:m], rows[m:] = A, G[bound]
+                upper[used : used + bound.size] = h[bound]
+                A, used = rows, used + bound.size
+        upper, lower, sense = upper[:used], lower[:used], sense[:used]
         for widen in (0.0, 1e-7):
             if widen:  # a degenerate vertex (many bounds meeting at 0) can read as infeasible
                 upper[:n] += widen
                 lower[:n] -= widen
             try:
-                x, _, exitflag, _ = daqp.solve(P, c, A, upper, lower, self._sense)
+                x, _, exitflag, _ = daqp.solve(P, c, A, upper, lower, sense)
             except Exception:  # a solver's own failure must not leave the control loop
                 return None
             if exitflag >= 1:
@@ -126,12 +157,21 @@ class QpsolversSolver:
         self._solver = name
         self.exact = name in ("daqp", "quadprog", "qpoases", "qpalm")
 
-    def solve(
-        self, P: FloatArray, c: FloatArray, A: FloatArray, b: FloatArray, lb: FloatArray, ub: FloatArray
-    ) -> FloatArray | None:
+    def solve(self, qp: QP) -> FloatArray | None:
+        P, c, A, b, G, h, lb, ub = qp.P, qp.c, qp.A, qp.b, qp.G, qp.h, qp.lb, qp.ub
+        equal, bound = len(A) > 0, np.isfinite(h)
         try:
-            rows = A if len(A) else None
-            x = qpsolvers.solve_qp(P, c, A=rows, b=b if len(A) else None, lb=lb, ub=ub, solver=self._solver)
+            x = qpsolvers.solve_qp(
+                P,
+                c,
+                G=G[bound] if bound.any() else None,
+                h=h[bound] if bound.any() else None,
+                A=A if equal else None,
+                b=b if equal else None,
+                lb=lb,
+                ub=ub,
+                solver=self._solver,
+            )
         except Exception:  # a solver's own failure must not leave the control loop
             return None
         if x is None:
@@ -143,12 +183,13 @@ class QpsolversSolver:
 SOLVERS = ("daqp", "osqp", *(f"qpsolvers:{name}" for name in sorted(qpsolvers.available_solvers)))
 
 
-def make_solver(name: str, n: int, m: int) -> QPSolver:
-    """A solver by name (module docstring) for ``n`` variables and ``m`` equality rows."""
+def make_solver(name: str, n: int, m: int, k: int = 0) -> QPSolver:
+    """A solver by name (module docstring) for ``n`` variables, ``m`` equality and ``k``
+    inequality rows."""
     if name == "osqp":
-        return OsqpSolver(n, m)
+        return OsqpSolver(n, m, k)
     if name == "daqp":
-        return DaqpSolver(n, m)
+        return DaqpSolver(n, m, k)
     if name.startswith("qpsolvers:"):
         return QpsolversSolver(name.removeprefix("qpsolvers:"))
     raise ValueError(f"QP solver {name!r} is unknown; known: {', '.join(SOLVERS)}")

@@ -89,6 +89,7 @@ def spec_from_dict(data: Any, base: Path) -> RobotSpec:
     frames = Fields(f.raw("frames"), "robot.frames")
     hand_frame, camera_frame, palm_link = frames.raw("hand"), frames.raw("camera"), frames.raw("palm")
     tips = _name_map(frames, "tips")
+    body_links = _names(frames, "body") if frames.raw("body", None) is not None else ()
     frames.done()
 
     joints = Fields(f.raw("joints"), "robot.joints")
@@ -166,6 +167,7 @@ def spec_from_dict(data: Any, base: Path) -> RobotSpec:
         camera_frame=str(camera_frame),
         palm_link=str(palm_link),
         tip_frames={str(k): str(v) for k, v in tips.items()},
+        body_links=body_links,
         arm_active=arm_active,
         arm_locked=arm_locked,
         fingers=fingers,

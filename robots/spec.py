@@ -95,6 +95,8 @@ class RobotSpec:
         hand_frame, camera_frame: URDF link names of ``{H}`` and ``{C}``.
         palm_link: the link that carries the palm; it and its subtree are the hand.
         tip_frames: finger name → URDF link name of its fingertip.
+        body_links: URDF links of the robot's own body (torso, head) that the IK keeps the
+            arm's links clear of (``controllers/body_clearance.py``); empty: none.
         arm_active: names of the active arm joints.
         arm_locked: name → value [rad] of the arm joints held fixed.
         fingers: finger name → its joint names, in the order of the finger-joint vector.
@@ -114,6 +116,7 @@ class RobotSpec:
     camera_frame: str
     palm_link: str
     tip_frames: dict[str, str]
+    body_links: tuple[str, ...]
     arm_active: tuple[str, ...]
     arm_locked: dict[str, float]
     fingers: dict[str, tuple[str, ...]]

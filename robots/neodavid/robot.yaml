@@ -8,6 +8,8 @@ frames:
   camera: camera                 # {C}
   palm: hand                     # the link carrying the palm: it and its subtree are the hand
   tips: {thumb: thumb_tip, index: index_tip, middle: middle_tip, ring: ring_tip, little: little_tip}
+  # body: [base, head]           # optional: links the IK keeps the arm's links clear of (controllers/body_clearance.py);
+  #                              # not listed: measured neutral on the grasps (docs/results.md, version 0.7.0)
 joints:
   arm_active: [shoulder_1, shoulder_2, shoulder_3, elbow, forearm]
   arm_locked: {wrist_1: 0.0, wrist_2: -0.35}  # fixed in the paper (footnote 6) [rad]; see README (grasp pose)

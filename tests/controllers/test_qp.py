@@ -2,7 +2,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fingerflow.controllers.qp import SOLVERS, make_solver
+from fingerflow.controllers.qp import QP, SOLVERS, make_solver
 
 
 def _problem(rng: np.random.Generator, n: int = 6) -> tuple[np.ndarray, ...]:
@@ -22,7 +22,7 @@ def test_matches_the_kkt_solution_when_no_bound_is_active(name: str, rng: np.ran
     expected = np.linalg.solve(kkt, np.concatenate([-c, b]))[:n]
     big = np.full(n, 1e3)
     solver = make_solver(name, n, 3)
-    x = solver.solve(P, c, A, b, -big, big)
+    x = solver.solve(QP(P, c, A, b, np.zeros((0, n)), np.zeros(0), -big, big))
     assert x is not None
     tolerance = 1e-9 if solver.exact else 1e-3  # ADMM and interior-point solvers stop at a tolerance
     assert np.allclose(x, expected, atol=tolerance * (1 + np.abs(expected).max()))
@@ -34,12 +34,38 @@ def test_bounds_hold_and_infeasible_is_none(name: str, rng: np.random.Generator)
     n = len(c)
     solver = make_solver(name, n, 3)
     lb, ub = np.full(n, -0.01), np.full(n, 0.01)
-    x = solver.solve(P, c, A, b * 0.01, lb, ub)
+    none, free = np.zeros((0, n)), np.zeros(0)
+    x = solver.solve(QP(P, c, A, b * 0.01, none, free, lb, ub))
     tolerance = 1e-9 if solver.exact else 1e-3  # ADMM and interior-point solvers stop at a tolerance
     if x is not None:
         assert np.all(x >= lb - tolerance) and np.all(x <= ub + tolerance)
     # A x = b far outside what the box allows
-    assert solver.solve(P, c, A, np.full(3, 100.0), lb, ub) is None
+    assert solver.solve(QP(P, c, A, np.full(3, 100.0), none, free, lb, ub)) is None
+
+
+@pytest.mark.parametrize("name", SOLVERS)
+def test_inequality_rows_hold_and_free_rows_do_not_bind(name: str, rng: np.random.Generator) -> None:
+    """``G x ≤ h``: a row the unconstrained solution violates becomes active (its value is
+    ``h`` to the solver's tolerance and the objective rises); a row with ``h = +inf`` changes
+    nothing."""
+    P, c, A, b = _problem(rng)
+    n = len(c)
+    big = np.full(n, 1e3)
+    none, free = np.zeros((0, n)), np.zeros(0)
+    plain = make_solver(name, n, 3).solve(QP(P, c, A, b, none, free, -big, big))
+    assert plain is not None
+    g = rng.normal(size=(2, n))
+    h = np.array([float(g[0] @ plain) - 0.1, np.inf])  # the first row cuts the plain solution off
+    solver = make_solver(name, n, 3, 2)
+    x = solver.solve(QP(P, c, A, b, g, h, -big, big))
+    assert x is not None
+    tolerance = 1e-9 if solver.exact else 1e-3
+    assert g[0] @ x == pytest.approx(h[0], abs=tolerance * 10)
+    assert np.allclose(A @ x, b, atol=tolerance * 10)
+    cost = 0.5 * x @ P @ x + c @ x
+    assert cost >= 0.5 * plain @ P @ plain + c @ plain - tolerance
+    unbound = solver.solve(QP(P, c, A, b, g, np.full(2, np.inf), -big, big))
+    assert unbound is not None and np.allclose(unbound, plain, atol=tolerance * (1 + np.abs(plain).max()))
 
 
 def test_unknown_solver_names_the_known_ones() -> None:

@@ -75,3 +75,13 @@ def test_bad_fields_are_named(tmp_path: Path) -> None:
         load_spec(_robot_yaml(tmp_path, sequence="no.yaml"))
     with pytest.raises(ConfigError, match=r"robot.colour: unknown field"):
         load_spec(_robot_yaml(tmp_path, colour="red"))
+    frames = dict(spec["frames"], body="base")
+    with pytest.raises(ConfigError, match=r"robot.frames.body: must be a non-empty list of names, got 'base'"):
+        load_spec(_robot_yaml(tmp_path, frames=frames))
+
+
+def test_the_body_the_arm_keeps_clear_of_is_read(tmp_path: Path) -> None:
+    spec = yaml.safe_load((ROBOTS_DIR / "neodavid" / "robot.yaml").read_text())
+    assert load_spec(_robot_yaml(tmp_path)).body_links == ()
+    frames = dict(spec["frames"], body=["base", "head"])
+    assert load_spec(_robot_yaml(tmp_path, frames=frames)).body_links == ("base", "head")
