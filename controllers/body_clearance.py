@@ -25,6 +25,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
+from fingerflow.controllers.params import IKParams
 
 from fingerflow._checks import FloatArray
 from fingerflow._jit import jit
@@ -40,10 +41,12 @@ class BodyClearance:
 
     Args:
         model: the reduced model (the IK's); ``geometry`` its collision geometry.
+        full_model: the robot's whole model, where each link still hangs on its own joint.
         arm_joints: names of the joints that carry the arm's links (active or locked).
         body_links: URDF link names of the body to keep clear of.
         order: the model's velocity index of each active joint, in the IK's order.
-        clearance, influence, approach_speed: ``d_s`` [m], ``d_i`` [m], ``ξ`` [m/s].
+        params: the IK's ``body_clearance``, ``body_influence``, ``body_approach_speed``:
+            ``d_s`` [m], ``d_i`` [m], ``ξ`` [m/s] (checked there).
     """
 
     def __init__(
@@ -53,16 +56,13 @@ class BodyClearance:
         full_model: pin.Model,
         arm_joints: tuple[str, ...],
         body_links: tuple[str, ...],
-        order: FloatArray,
-        clearance: float,
-        influence: float,
-        approach_speed: float,
+        order: IntArray,
+        params: IKParams,
     ) -> None:
-        if not 0.0 <= clearance < influence:
-            raise ValueError(f"body clearance {clearance!r} m must be >= 0 and below the influence {influence!r} m")
         self.model, self.geometry = model, geometry
         self.data = model.createData()
-        self.clearance, self.influence, self.approach_speed = float(clearance), float(influence), float(approach_speed)
+        self.clearance, self.influence = params.body_clearance, params.body_influence
+        self.approach_speed = params.body_approach_speed
         self._order = np.asarray(order, dtype=np.intp)
         links = [model.frames[g.parentFrame].name for g in geometry.geometryObjects]
         known = set(links)
@@ -101,14 +101,15 @@ class BodyClearance:
         if not self.k:
             return
         model, data = self.model, self.data
-        pin.computeDistances(model, data, self.geometry, self.geometry_data, q)
+        pin.computeJointJacobians(model, data, q)  # the one forward pass: placements and data.J
+        pin.updateGeometryPlacements(model, data, self.geometry, self.geometry_data)
+        pin.computeDistances(self.geometry, self.geometry_data)
         results, distances = self._results, self.distances
         for k, result in enumerate(results):
             distances[k] = result.min_distance
         near = np.flatnonzero(distances < self.influence).tolist()
         if not near:
             return
-        pin.computeJointJacobians(model, data, q)
         points = self._points
         for k in near:
             result = results[k]

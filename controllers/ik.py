@@ -97,7 +97,6 @@ class ArmModel:
             self.model, self.geometry = pin.buildReducedModel(model, full_geometry, lock, reference)
         else:
             self.model = pin.buildReducedModel(model, lock, reference)
-        self.full_model = model
         self.data = self.model.createData()
         link = spec.frames.get(frame, frame)
         if not self.model.existFrame(link):
@@ -206,9 +205,8 @@ class DifferentialIK(ArmIK):
         self.clearance: BodyClearance | None = None
         if self.arm.geometry is not None:
             self.clearance = BodyClearance(
-                self.arm.model, self.arm.geometry, self.arm.full_model, spec.arm_joints, spec.body_links,
-                self.arm.order, p.body_clearance, p.body_influence, p.body_approach_speed,
-            )  # fmt: skip
+                self.arm.model, self.arm.geometry, robot.full.model, spec.arm_joints, spec.body_links, self.arm.order, p
+            )
         k = 0 if self.clearance is None else self.clearance.k
         self._qp: QPSolver = make_solver(self.params.solver, n + 1, 3, k)
         self._soft: QPSolver = make_solver(self.params.solver, n, 0, k)
