@@ -13,6 +13,15 @@ import numpy as np
 from fingerflow._checks import FloatArray
 
 
+def opposed(torques: FloatArray, thumb: np.ndarray, torque_min: float) -> bool:
+    """``o``: the object is felt between the thumb and a finger, a joint of the thumb
+    (``thumb``, a mask of the finger-joint vector) and a joint of another finger both with
+    ``|τ_ext| ≥ τ_min`` [N m] (the confirmation's threshold). What
+    :class:`fingerflow.fingers.ClosingFilter` holds ``ε`` on; NaN never counts."""
+    felt = np.abs(np.asarray(torques, dtype=np.float64)) >= torque_min
+    return bool(felt[thumb].any() and felt[~thumb].any())
+
+
 class GraspConfirmation:
     """Feed it ``update(t, τ_ext)`` every tick; it says when the grasp is confirmed."""
 

@@ -107,10 +107,13 @@ class FingerFlow:
         return HandHull(self.params.hull, q_fingers, self.params.object_radius)
 
     def closing_filter(self, period: float) -> ClosingFilter:
-        """The low-pass the fingers' ``ε`` passes through at the control period ``period`` [s]
-        (``closing_time_constant``; :class:`fingerflow.fingers.ClosingFilter`): feed it each
-        tick's :attr:`StepResult.closing` and send :meth:`finger_targets` of what it returns."""
-        return ClosingFilter(self.params.closing_time_constant, period)
+        """The low-pass and hold the fingers' ``ε`` passes through at the control period
+        ``period`` [s] (``closing_time_constant``, ``closing_hold``;
+        :class:`fingerflow.fingers.ClosingFilter`): feed it each tick's
+        :attr:`StepResult.closing` with the sensed opposition, and send :meth:`finger_targets`
+        of what it returns."""
+        p = self.params
+        return ClosingFilter(p.closing_time_constant, period, p.closing_hold)
 
     def finger_targets(self, epsilon: float) -> FloatArray:
         """``q_{f,r}`` [rad] of Eq. (32) for the closing ratio ``epsilon``."""

@@ -1,6 +1,7 @@
 """The finger motion generator of Sec. 5: closing from the hand cage to the power grasp
-(Eq. (32)-(33), computed by :mod:`fingerflow.kernel`), and the low-pass of ours on the closing
-ratio the fingers follow (:class:`ClosingFilter`)."""
+(Eq. (32)-(33), computed by :mod:`fingerflow.kernel`), and what of ours the closing ratio the
+fingers follow may pass through (:class:`ClosingFilter`: a low-pass, and a hold while the
+thumb and a finger feel the object)."""
 
 from __future__ import annotations
 
@@ -31,24 +32,35 @@ def finger_targets(epsilon: float, hand_cage: FloatArray, power_grasp: FloatArra
 
 class ClosingFilter:
     """The closing ratio the fingers follow: ``ε`` of Eq. (33) through a first-order low-pass
-    of time constant ``τ_ε`` [s], sampled at the control period ``Δt`` [s] (ours):
+    of time constant ``τ_ε`` [s], sampled at the control period ``Δt`` [s], and held while
+    the object is felt between the thumb and a finger (both ours):
 
-        ε_f(k) = ε_f(k-1) + (1 - exp(-Δt / τ_ε)) (ε(k) - ε_f(k-1)),   ε_f(0) = ε(0),
+        ε_l(k) = ε_f(k-1) + (1 - exp(-Δt / τ_ε)) (ε(k) - ε_f(k-1)),
+        ε_f(k) = max(ε_l(k), ε_f(k-1))  if o(k) and ε_f(k-1) ≥ ε_h,  else ε_l(k),
 
-    and ``q_{f,r} = ε_f q_{f,d} + (1 - ε_f) q_{f,o}`` (Eq. (32)). ``ε`` is a steep function of
-    the tracked position (``Q_f``), so the tracker's sample steps and noise reach the fingers
-    at once without it, and a grasped object pushed off ``x*`` by the closing itself opens
-    them (docs/results.md, "Version 0.6.0"). ``τ_ε = 0`` passes ``ε`` through (the paper).
-    ``ε_f`` stays in ``[0, 1]`` (a convex combination of values in it); a value that is not
-    finite leaves ``ε_f`` where it was.
+    ``ε_f(0) = ε(0)``, and ``q_{f,r} = ε_f q_{f,d} + (1 - ε_f) q_{f,o}`` (Eq. (32)). ``o(k)`` is
+    the opposition the caller senses (:func:`fingerflow.controllers.grasp.opposed`: the thumb
+    and another finger both feel an external torque).
+
+    ``ε`` is a steep function of the tracked position (``Q_f``): the tracker's sample steps
+    and noise reach the fingers at once, and a grasped object pushed off ``x*`` by the
+    closing itself opens them (docs/results.md, "Version 0.6.0", "version 0.7.0"). The
+    low-pass smooths both and lags the closing; the hold keeps fingers that have the object
+    between them from reopening, and lets them reopen (the paper's recovery) once the
+    thumb or every finger has lost it. ``τ_ε = 0`` passes ``ε`` through and ``ε_h = None``
+    never holds: the paper's law. ``ε_f`` stays in ``[0, 1]``; a value that is not finite
+    leaves ``ε_f`` where it was.
     """
 
-    def __init__(self, time_constant: float, period: float) -> None:
+    def __init__(self, time_constant: float, period: float, hold: float | None = None) -> None:
         if not (np.isfinite(time_constant) and time_constant >= 0.0):
             raise ValueError(f"time_constant: must be a finite number >= 0 [s], got {time_constant!r}")
         if not (np.isfinite(period) and period > 0.0):
             raise ValueError(f"period: must be a finite number > 0 [s], got {period!r}")
+        if hold is not None and not (np.isfinite(hold) and 0.0 <= hold <= 1.0):
+            raise ValueError(f"hold: must be a number in [0, 1] or None, got {hold!r}")
         self.time_constant, self.period = float(time_constant), float(period)
+        self.hold = None if hold is None else float(hold)
         self._gain = 1.0 if time_constant == 0.0 else -float(np.expm1(-period / time_constant))
         self._value: float | None = None
 
@@ -57,17 +69,22 @@ class ClosingFilter:
         """``ε_f``, or ``None`` before the first :meth:`update`."""
         return self._value
 
-    def update(self, epsilon: float) -> float:
-        """Advance one period with the closing ratio ``ε`` of this tick; return ``ε_f``."""
+    def update(self, epsilon: float, opposed: bool = False) -> float:
+        """Advance one period with the closing ratio ``ε`` of this tick and the sensed
+        opposition ``o`` (the thumb and a finger on the object); return ``ε_f``."""
         e = float(epsilon)
         if not np.isfinite(e):
             return 0.0 if self._value is None else self._value
         e = min(max(e, 0.0), 1.0)
-        if self._value is None or self._gain == 1.0:
-            self._value = e
+        last = self._value
+        if last is None or self._gain == 1.0:
+            value = e
         else:
-            self._value += self._gain * (e - self._value)
-        return self._value
+            value = last + self._gain * (e - last)
+        if last is not None and opposed and self.hold is not None and last >= self.hold:
+            value = max(value, last)
+        self._value = value
+        return value
 
     def reset(self) -> None:
         """Forget the past: the next :meth:`update` starts from its own ``ε``."""

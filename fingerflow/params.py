@@ -54,6 +54,9 @@ class FingerFlowParams:
         closing_time_constant: ``τ_ε`` [s] of the first-order low-pass the fingers' ``ε``
             passes through (:class:`fingerflow.fingers.ClosingFilter`; ours). ``0``: the
             paper's law, ``ε`` of Eq. (33) as it is.
+        closing_hold: ``ε_h`` in ``[0, 1]``: once the fingers' ``ε`` has reached it, it does
+            not fall while the thumb and another finger both feel the object (the same
+            filter; ours). ``None``: the paper's law, the fingers reopen whenever ``ε`` falls.
         hand_cage, power_grasp: ``q_{f,o}``, ``q_{f,d}`` [rad] (Eq. (32)).
         compensate_rotation: send ``v = -f_t(x) - ω × x`` instead of ``-f_t(x)``, so the
             object's motion relative to the turning hand is ``f_t`` (ours; paper: false).
@@ -72,6 +75,7 @@ class FingerFlowParams:
     object_symmetry: str
     finger_gain: FloatArray
     closing_time_constant: float
+    closing_hold: float | None
     hand_cage: FloatArray
     power_grasp: FloatArray
     compensate_rotation: bool
@@ -91,6 +95,8 @@ class FingerFlowParams:
             ("max_angular_speed", 0.0, True),
         ):
             set_(self, name, check_number(name, getattr(self, name), minimum, exclusive))
+        if self.closing_hold is not None:
+            set_(self, "closing_hold", check_number("closing_hold", self.closing_hold, 0.0, False, maximum=1.0))
         for name, choices in (("object_extent", EXTENTS), ("object_symmetry", SYMMETRIES)):
             if getattr(self, name) not in choices:
                 raise ConfigError(f"{name}: must be one of {list(choices)}, got {getattr(self, name)!r}")
@@ -178,6 +184,7 @@ class FingerFlowParams:
             object_symmetry=f.raw("object_symmetry"),
             finger_gain=f.raw("finger_gain"),
             closing_time_constant=f.raw("closing_time_constant"),
+            closing_hold=f.raw("closing_hold"),
             hand_cage=_finger_vector(f, "hand_cage"),
             power_grasp=_finger_vector(f, "power_grasp"),
             compensate_rotation=f.raw("compensate_rotation"),

@@ -160,6 +160,12 @@ class RobotSpec:
     def finger_joints(self) -> tuple[str, ...]:
         return tuple(name for names in self.fingers.values() for name in names)
 
+    def finger_mask(self, finger: str) -> np.ndarray:
+        """Which entries of the finger-joint vector are ``finger``'s joints (bool, all false
+        for a finger the hand does not have)."""
+        names = set(self.fingers.get(finger, ()))
+        return np.array([name in names for name in self.finger_joints], dtype=bool)
+
     @property
     def arm_joints(self) -> tuple[str, ...]:
         return self.arm_active + tuple(self.arm_locked)

@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 from fingerflow.controllers.baselines import PBVS, OpenLoopFF
+from fingerflow.controllers.grasp import opposed
 from fingerflow.controllers.ik import DifferentialIK
 from fingerflow.controllers.sequence import Phase
 from fingerflow.robots.pinocchio_model import PinocchioRobot
@@ -76,7 +77,8 @@ class Trial:
         self._controller: Any = None
         self._plan = (np.eye(4), 0.0)  # the hand's pose and the time an open-loop plan starts
         self._fingers = ff.params.hand_cage.copy()
-        self._closing = ff.closing_filter(self.dt)  # the ε the fingers follow (closing_time_constant)
+        self._closing = ff.closing_filter(self.dt)  # the ε the fingers follow (closing_time_constant, _hold)
+        self._thumb = scenario.robot.finger_mask("thumb")
         self.start_height = float(plant.body_pose("bottle")[2, 3])
         held = np.array(setup.scene.bottle.position) if setup.scene.bottle else np.zeros(3)
         self.episode = Episode(scenario, plant, self.dt, list(setup.pushes), list(setup.holder_path), held)
@@ -90,15 +92,16 @@ class Trial:
         estimate = self.tracker.estimate(t)
         hand, q_fingers = carrier.hand_pose(), carrier.q_fingers()
         x_true = hand[:3, :3].T @ (truth[:3, 3] - hand[:3, 3])
+        torques = plant.finger_torques(self._torque_body)
         out, x, closing = None, x_true, 0.0
         if estimate.pose is not None:
             seen = self._camera @ estimate.pose
             x = hand[:3, :3].T @ (seen[:3, 3] - hand[:3, 3])
             out = self._control(t, hand, x, hand[:3, :3].T @ seen[:3, :3], q_fingers, estimate.velocity)
-            closing = self._closing.update(out.closing)
-            # the step's own targets wherever the filter leaves ε as it is (τ_ε = 0: every tick)
+            held = self._closing.hold is not None and opposed(torques, self._thumb, self.scenario.sequence.torque_min)
+            closing = self._closing.update(out.closing, held)
+            # the step's own targets wherever the filter leaves ε as it is (the paper's law: every tick)
             self._fingers = out.finger_targets if closing == out.closing else self.ff.finger_targets(closing)
-        torques = plant.finger_torques(self._torque_body)
         twist, free = (None, None) if out is None else (out.hand_twist, out.free_axis)
         phase = carrier.command(t, twist, x, self._fingers, torques, free)
         touch = plant.hand_touch(self._bottle) if phase is Phase.APPROACH else None

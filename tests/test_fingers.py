@@ -79,3 +79,40 @@ def test_a_step_of_the_tracked_position_reaches_the_fingers_smoothly() -> None:
     assert 0.0 < e0 - e1 <= (e0 - raw) * 1e-3 / 0.1 + 1e-12
     with pytest.raises(ConfigError, match="closing_time_constant"):
         shipped.with_changes(closing_time_constant=-1.0)
+
+
+def test_the_closing_hold_keeps_epsilon_while_the_object_is_between_thumb_and_finger() -> None:
+    """``ε_f(k) = max(ε_l(k), ε_f(k-1))`` while opposed once ``ε_f(k-1) ≥ ε_h``, else the
+    filter's ``ε_l``: the fingers keep closing, do not reopen, and reopen once the thumb or
+    every finger has lost the object; ``ε_h = None`` is the paper's law."""
+    from fingerflow.fingers import ClosingFilter
+
+    dt = 1e-3
+    held = ClosingFilter(0.0, dt, hold=0.5)
+    steps = [(0.2, True), (0.6, True), (0.3, True), (0.7, True), (0.1, False), (0.3, True), (0.2, True)]
+    assert [held.update(e, o) for e, o in steps] == [0.2, 0.6, 0.6, 0.7, 0.1, 0.3, 0.2]
+    paper = ClosingFilter(0.0, dt)
+    assert [paper.update(e, o) for e, o in steps] == [e for e, _ in steps]
+    # with the low-pass: the held value is the filter's own state, so it resumes from there
+    lagged = ClosingFilter(0.1, dt, hold=0.0)
+    lagged.update(0.8, True)
+    assert lagged.update(0.0, True) == 0.8 and lagged.update(1.0, True) > 0.8
+    before, gain = lagged.value, -np.expm1(-dt / 0.1)
+    assert before is not None
+    assert lagged.update(0.0, False) == pytest.approx(before * (1.0 - gain), abs=1e-15)  # released: the low-pass
+    assert held.update(float("nan"), True) == 0.2  # a value that is not finite changes nothing
+    for bad in (-0.1, 1.5, float("nan")):
+        with pytest.raises(ValueError, match="hold"):
+            ClosingFilter(0.0, dt, hold=bad)
+
+
+def test_the_closing_hold_is_a_checked_parameter_the_paper_leaves_off(ff: FingerFlow) -> None:
+    from fingerflow.robots.load import load_spec
+
+    assert ff.params.closing_hold is None and ff.closing_filter(1e-3).hold is None
+    shipped = load_spec("neodavid").finger_flow
+    assert shipped.closing_hold is None
+    assert FingerFlow(shipped.with_changes(closing_hold=0.5)).closing_filter(1e-3).hold == 0.5
+    for bad in (1.5, -0.1, "half", float("inf")):
+        with pytest.raises(ConfigError, match="closing_hold"):
+            shipped.with_changes(closing_hold=bad)

@@ -2,7 +2,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fingerflow.controllers.grasp import GraspConfirmation
+from fingerflow.controllers.grasp import GraspConfirmation, opposed
 
 
 def test_needs_the_full_second_above_threshold_on_enough_joints() -> None:
@@ -49,3 +49,19 @@ def test_a_break_no_longer_than_break_time_keeps_the_timer() -> None:
     assert run(GraspConfirmation(), 0.05) == pytest.approx(0.55 + 1.001)
     with pytest.raises(ValueError, match="break_time >= 0"):
         GraspConfirmation(break_time=-1.0)
+
+
+def test_opposition_needs_the_thumb_and_another_finger() -> None:
+    """``o``: a thumb joint and a joint of another finger both at ``|τ_ext| ≥ τ_min``."""
+    thumb = np.array([True] * 4 + [False] * 16)
+    tau = np.zeros(20)
+    assert not opposed(tau, thumb, 0.1)
+    tau[2] = -0.1  # the thumb alone, at the threshold
+    assert not opposed(tau, thumb, 0.1)
+    tau[9] = 0.05  # a finger below it
+    assert not opposed(tau, thumb, 0.1)
+    tau[9] = 0.2
+    assert opposed(tau, thumb, 0.1)
+    tau[2] = np.nan  # NaN never counts
+    assert not opposed(tau, thumb, 0.1)
+    assert not opposed(np.ones(20), np.zeros(20, dtype=bool), 0.1)  # a hand without a thumb

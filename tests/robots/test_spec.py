@@ -85,3 +85,10 @@ def test_the_body_the_arm_keeps_clear_of_is_read(tmp_path: Path) -> None:
     assert load_spec(_robot_yaml(tmp_path)).body_links == ()
     frames = dict(spec["frames"], body=["base", "head"])
     assert load_spec(_robot_yaml(tmp_path, frames=frames)).body_links == ("base", "head")
+
+
+def test_a_fingers_joints_are_masked_in_the_finger_vector(neodavid: RobotSpec) -> None:
+    thumb = neodavid.finger_mask("thumb")
+    assert thumb.dtype == bool and thumb.shape == (len(neodavid.finger_joints),)
+    assert [n for n, m in zip(neodavid.finger_joints, thumb, strict=True) if m] == list(neodavid.fingers["thumb"])
+    assert not neodavid.finger_mask("sixth").any()

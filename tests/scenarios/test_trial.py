@@ -96,6 +96,32 @@ def test_a_cylinder_at_rest_at_the_attractor_is_grasped_held_and_poured(tmp_path
         assert np.hypot(x, y) >= b.radius - 0.002 or abs(z) >= b.height / 2 - b.radius - 0.002
 
 
+def test_the_closing_hold_keeps_the_fingers_closing_on_what_thumb_and_finger_feel(tmp_path: Path) -> None:
+    """``controller.finger_flow.closing_hold`` reaches the loop: in a roly-poly trial, on every
+    tick where the thumb and a finger feel the bottle (:func:`opposed` on the plant's
+    ``τ_ext``) and the fingers' ``ε`` had reached ``ε_h``, it does not fall; and it holds
+    where the law alone would have opened the fingers."""
+    from fingerflow.controllers.grasp import opposed
+    from fingerflow.scenarios.trial import Trial
+
+    data = load_mapping(SHIPPED["roly_poly"])
+    data["controller"]["finger_flow"]["closing_hold"] = 0.5
+    scenario = scenario_from_dict({**data, "duration": 3.0}, tmp_path)
+    run = Trial(scenario, 0)
+    thumb, tau_min = scenario.robot.finger_mask("thumb"), scenario.sequence.torque_min
+    last, held = None, 0
+    while run.plant.time < 3.0:
+        felt = opposed(run.plant.finger_torques(None), thumb, tau_min)
+        tick = run.tick()
+        if tick.out is not None:
+            if felt and last is not None and last >= 0.5:
+                assert tick.closing >= last
+                held += tick.closing > tick.out.closing
+            last = tick.closing
+        run.carrier.step(run.per_tick)
+    assert held > 10  # ticks on which the law alone would have reopened the fingers
+
+
 def test_every_rung_of_the_ladder_starts_from_the_same_hand_pose(tmp_path: Path) -> None:
     """The ladder's rungs (robot.mount, robot.arm_tracking, tracker.perfect) change what carries
     the hand and what it sees, never the start: the first recorded {H} and object poses agree;
