@@ -273,6 +273,11 @@ class Plant:
         """Switch off a named equality constraint (the holder's weld on the bottle)."""
         self.data.eq_active[self.model.equality(equality).id] = 0
 
+    def unhook(self, tendon: str = "rope") -> None:
+        """Switch off a named tendon's length limit (the rope a bottle hangs from): it then
+        holds nothing."""
+        self.model.tendon_limited[self.model.tendon(tendon).id] = 0
+
     def move_mocap(self, body: str, target: FloatArray, max_step: float) -> None:
         """Move a mocap body (the holder) toward ``target`` (world) [m] by at most
         ``max_step`` [m] per axis."""

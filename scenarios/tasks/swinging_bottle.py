@@ -1,4 +1,10 @@
-"""Experiment 2 (Sec. 6.2): a bottle swinging on a rope, pushed at random times."""
+"""Experiment 2 (Sec. 6.2): a bottle swinging on a rope, pushed at random times until the
+grasp is confirmed; then the pushes stop and, ``release_delay`` later, the rope is unhooked.
+
+The experiment ends in the grasp (the paper restarts after each one, Sec. 6.2); the pour that
+follows checks the grip, and a rope still hooked to its anchor 0.5 m above the bottle would
+pull the bottle out of a hand moving to the pouring posture (docs/results.md, version 0.8.0),
+as the handover's human lets go of the bottle (scenarios/tasks/handover.py)."""
 
 from __future__ import annotations
 
@@ -19,6 +25,7 @@ class SwingingBottle(Task):
         "max_speed": 0.8,  # disturbances keep the bottle below this speed [m/s]
         "push_interval": [0.5, 1.5],  # time between pushes [s]
         "start_distance": [0.3, 0.45],
+        "release_delay": 0.2,  # the rope is unhooked this long after the grasp is confirmed [s]
     }
 
     def place(self, draw: Draw) -> Placement | str:
@@ -44,6 +51,11 @@ class SwingingBottle(Task):
 
     def disturb(self, episode: Episode, t: float, speed: float, confirmed: float | None) -> None:
         scenario = episode.scenario
+        if confirmed is not None:  # the grasp ends the disturbances; then the rope lets go
+            if not episode.released and t >= confirmed + scenario.setup["release_delay"]:
+                episode.plant.unhook("rope")
+                episode.released = True
+            return
         pushes = episode.pushes
         while pushes and pushes[0][0] <= t:  # a push due while the bottle is at its top speed is skipped
             kick = pushes.pop(0)[1]

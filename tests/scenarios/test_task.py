@@ -65,3 +65,38 @@ def test_an_unregistered_kind_is_named(tmp_path: Path) -> None:
         scenario_from_dict({"kind": "toy_still"}, tmp_path)
     with pytest.raises(ValueError, match="a task needs a kind"):
         register(Task)
+
+
+def test_the_swinging_bottle_is_let_go_once_the_grasp_is_confirmed(tmp_path: Path) -> None:
+    """Exp. 2's hook: the pushes come until the grasp is confirmed and none after it;
+    ``release_delay`` after it the rope is unhooked, and the bottle that hung from it falls."""
+    from fingerflow.scenarios.trial import Trial
+
+    scenario = scenario_from_dict({"kind": "swinging_bottle"}, tmp_path)
+    delay = scenario.setup["release_delay"]
+    run = Trial(scenario, 0)
+    episode, task, plant = run.episode, run.task, run.plant
+    rope = plant.model.tendon("rope").id
+    before = plant.body_velocity().copy()
+    task.disturb(episode, episode.pushes[0][0], 0.0, None)  # due, and the bottle is slow: pushed
+    assert not np.allclose(plant.body_velocity(), before)
+    confirmed, left, before = episode.pushes[0][0] - 0.05, len(episode.pushes), plant.body_velocity().copy()
+    task.disturb(episode, confirmed + 0.05, 0.0, confirmed)  # a push due after the grasp: not given
+    assert len(episode.pushes) == left and np.array_equal(plant.body_velocity(), before)
+    assert plant.model.tendon_limited[rope] and not episode.released
+    task.disturb(episode, confirmed + delay, 0.0, confirmed)
+    assert not plant.model.tendon_limited[rope] and episode.released
+
+    def height_after(unhook: bool) -> float:
+        trial = Trial(scenario, 0)
+        trial.plant.data.qvel[:] = 0.0
+        if unhook:
+            trial.plant.unhook("rope")
+        for _ in range(200):
+            trial.tick()
+            trial.carrier.step(trial.per_tick)
+        return float(trial.plant.body_pose("bottle")[2, 3])
+
+    start = float(Trial(scenario, 0).plant.body_pose("bottle")[2, 3])
+    hooked, free = start - height_after(False), start - height_after(True)
+    assert hooked < 0.05 and free > 0.15, (hooked, free)  # 0.2 s: it hangs (the rope gives a little), or falls
