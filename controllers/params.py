@@ -112,6 +112,10 @@ class SequenceParams:
         posture_gain: ``A_c`` diagonal [1/s] (Eq. (D.1)).
         blend_time: duration [s] of the blend ``k(τ) = ½[1 + tanh(5(τ - 1))]``, τ in [0, 2].
         pour_time, place_time: how long [s] each motion lasts before the next phase.
+        lift_speed: [m/s] (ours; the paper's ``0``): during the pour's blend the arm's
+            ``q̇_{a,r}`` of Eq. (D.1) is the IK's velocity for lifting the hand at this speed
+            along the world's ``z`` instead of Finger Flow's, so the object leaves its support
+            before the posture motion swings it (a floating hand lifts anyway).
     """
 
     torque_min: float
@@ -124,6 +128,7 @@ class SequenceParams:
     blend_time: float
     pour_time: float
     place_time: float
+    lift_speed: float
 
     @staticmethod
     def for_robot(robot: RobotSpec, overrides: dict[str, Any] | None = None, where: str = "sequence") -> SequenceParams:
@@ -188,4 +193,5 @@ _SEQUENCE_BOUNDS: dict[str, tuple[float, bool]] = {
     "blend_time": (0.0, True),
     "pour_time": (0.0, False),
     "place_time": (0.0, False),
+    "lift_speed": (0.0, False),
 }

@@ -7,3 +7,4 @@ break_time: 0.0                            # [s] a break this short does not res
 blend_time: 2.0                            # k(τ) over 2 s (App. D.2)
 pour_time: 4.0                             # [s] in the pouring posture before placing (ours)
 place_time: 4.0                            # [s] toward the placing posture before reopening (ours)
+lift_speed: 0.0                            # [m/s] the arm lifts the hand during the pour's blend (ours; paper: 0, FF's reference)

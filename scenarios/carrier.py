@@ -96,6 +96,10 @@ class ArmCarrier:
         free_axis: FloatArray | None = None,
     ) -> Phase:
         q_active = self._q[: self._n_active]
+        lift = self.sequence.params.lift_speed
+        if lift > 0.0 and self.sequence.phase is Phase.POUR:  # q̇_{a,r} of Eq. (D.1) lifts (lift_speed)
+            rotation = self.robot.arm_frame_pose(self._q, "hand")[:3, :3]
+            twist, free_axis = np.r_[rotation.T @ np.array([0.0, 0.0, lift]), 0.0, 0.0, 0.0], None
         velocity = (
             np.zeros(self._n_active) if twist is None else self.ik.solve(q_active, twist, point, free_axis).velocity
         )
