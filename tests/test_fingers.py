@@ -111,8 +111,8 @@ def test_the_closing_hold_is_a_checked_parameter_the_paper_leaves_off(ff: Finger
 
     assert ff.params.closing_hold is None and ff.closing_filter(1e-3).hold is None
     shipped = load_spec("neodavid").finger_flow
-    assert shipped.closing_hold is None
-    assert FingerFlow(shipped.with_changes(closing_hold=0.5)).closing_filter(1e-3).hold == 0.5
+    assert shipped.closing_hold == 0.5 and FingerFlow(shipped).closing_filter(1e-3).hold == 0.5  # neoDavid's
+    assert FingerFlow(shipped.with_changes(closing_hold=None)).closing_filter(1e-3).hold is None
     for bad in (1.5, -0.1, "half", float("inf")):
         with pytest.raises(ConfigError, match="closing_hold"):
             shipped.with_changes(closing_hold=bad)

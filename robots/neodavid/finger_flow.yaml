@@ -35,6 +35,14 @@ finger_gain: [2560.0, 2560.0, 1040.0]
 #   33 ms grasps the roly-poly 86, the tabletop's 9 and the swinging bottle 1 of 32. A lag on
 #   the closing helps where the fingers close too early and costs where the object passes
 #   through the cage fast.
+# - ε_h of the closing hold (ours, `closing_hold`; the core's default null is the paper's law):
+#   once the fingers' ε reaches 0.5 (the middle of the closing; the one value run) it does not
+#   fall while the thumb and a finger feel the object, so the tracker's 30 Hz steps and the
+#   closing's own push do not reopen fingers that hold it. With the arm's lift at the pour
+#   (sequence.yaml) Table 2's FF holds 240 of 294 against 196 (p = 3.6e-8; the 194 starts it
+#   was not built on: 157 against 127), and no experiment loses (docs/results.md, "The closing
+#   hold"); without the lift it adds grasps the pour then presses into the pedestal.
+closing_hold: 0.5
 # - x* of Eq. (3): with the hull inflated by r_o (hull.yaml) the extended palm's top lies r_o
 #   above the palm (at -0.005 m), where Table D.9's x*3 = 0.02 m lies for the paper's 5 cm
 #   bottle; x*3 = 0.03 m lies outside the hull in the cage and in the power grasp for objects

@@ -9,3 +9,6 @@ posture_gain: [1, 1, 1, 1, 1]              # A_c = I_5 [1/s]
 # ticks while the fingers settle and as the tracker's noise moves ε; on the same 12 roly-poly
 # starts (seed 0) 0.1 s confirmed 7 grasps, 0 s none (docs/results.md).
 break_time: 0.1                            # [s]
+lift_speed: 0.1                            # [m/s] the hand lifts as the pour begins (ours; paper 0):
+                                           # the posture motion from the grasp posture swings a bottle held
+                                           # tilted into the pedestal (docs/results.md, "The closing hold")
