@@ -33,6 +33,7 @@ def test_bad_fields_are_named() -> None:
         "blend_time": 2,
         "pour_time": 4,
         "place_time": 4,
+        "lift_speed": 0,
     }
     with pytest.raises(ConfigError, match=r"sequence.joints_min: must be a whole number, got 6.5"):
         SequenceParams.from_dict(data, 5)
