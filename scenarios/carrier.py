@@ -70,6 +70,7 @@ class ArmCarrier:
         self.plant, self.robot, self.ik, self.sequence = plant, robot, ik, sequence
         self._n_active = len(robot.spec.arm_active)
         self._q = plant.q()
+        self._hand = robot.arm_frame_pose(self._q, "hand")  # {H} of the joints last read
         self._motion, self._fingers = np.zeros(self._n_active), plant.q_fingers()
 
     def reset(self, q_arm: FloatArray, fingers: FloatArray) -> None:
@@ -77,11 +78,12 @@ class ArmCarrier:
         q[: len(q_arm)] = q_arm
         q[len(self.robot.spec.arm_joints) :] = fingers
         self.plant.reset(q)
-        self._q = self.plant.q()
+        self.hand_pose()
 
     def hand_pose(self) -> FloatArray:
         self._q = self.plant.q()
-        return self.robot.arm_frame_pose(self._q, "hand")
+        self._hand = self.robot.arm_frame_pose(self._q, "hand")
+        return self._hand
 
     def q_fingers(self) -> FloatArray:
         return self.plant.q_fingers()
@@ -98,8 +100,7 @@ class ArmCarrier:
         q_active = self._q[: self._n_active]
         lift = self.sequence.params.lift_speed
         if lift > 0.0 and self.sequence.phase is Phase.POUR:  # q̇_{a,r} of Eq. (D.1) lifts (lift_speed)
-            rotation = self.robot.arm_frame_pose(self._q, "hand")[:3, :3]
-            twist, free_axis = np.r_[rotation.T @ np.array([0.0, 0.0, lift]), 0.0, 0.0, 0.0], None
+            twist, free_axis = np.r_[self._hand[:3, :3].T @ np.array([0.0, 0.0, lift]), 0.0, 0.0, 0.0], None
         velocity = (
             np.zeros(self._n_active) if twist is None else self.ik.solve(q_active, twist, point, free_axis).velocity
         )

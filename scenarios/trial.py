@@ -98,8 +98,10 @@ class Trial:
             seen = self._camera @ estimate.pose
             x = hand[:3, :3].T @ (seen[:3, 3] - hand[:3, 3])
             out = self._control(t, hand, x, hand[:3, :3].T @ seen[:3, :3], q_fingers, estimate.velocity)
-            held = self._closing.hold is not None and opposed(torques, self._thumb, self.scenario.sequence.torque_min)
-            closing = self._closing.update(out.closing, held)
+            opposition = self._closing.hold is not None and opposed(
+                torques, self._thumb, self.scenario.sequence.torque_min
+            )
+            closing = self._closing.update(out.closing, opposition)
             # the step's own targets wherever the filter leaves ε as it is (the paper's law: every tick)
             self._fingers = out.finger_targets if closing == out.closing else self.ff.finger_targets(closing)
         twist, free = (None, None) if out is None else (out.hand_twist, out.free_axis)
