@@ -54,9 +54,10 @@ class FingerFlowParams:
         closing_time_constant: ``τ_ε`` [s] of the first-order low-pass the fingers' ``ε``
             passes through (:class:`fingerflow.fingers.ClosingFilter`; ours). ``0``: the
             paper's law, ``ε`` of Eq. (33) as it is.
-        closing_hold: ``ε_h`` in ``[0, 1]``: once the fingers' ``ε`` has reached it, it does
-            not fall while the thumb and another finger both feel the object (the same
-            filter; ours). ``None``: the paper's law, the fingers reopen whenever ``ε`` falls.
+        closing_hold: ``ε_h`` in ``[0, 1]``: once the fingers' ``ε`` has reached it, the
+            fingers close to the power grasp (``ε = 1``) and stay there while the thumb and
+            another finger both feel the object (the same filter; ours). ``None``: the
+            paper's law, the fingers follow ``ε`` of Eq. (33) whether they feel it or not.
         hand_cage, power_grasp: ``q_{f,o}``, ``q_{f,d}`` [rad] (Eq. (32)).
         compensate_rotation: send ``v = -f_t(x) - ω × x`` instead of ``-f_t(x)``, so the
             object's motion relative to the turning hand is ``f_t`` (ours; paper: false).

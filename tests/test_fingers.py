@@ -81,25 +81,26 @@ def test_a_step_of_the_tracked_position_reaches_the_fingers_smoothly() -> None:
         shipped.with_changes(closing_time_constant=-1.0)
 
 
-def test_the_closing_hold_keeps_epsilon_while_the_object_is_between_thumb_and_finger() -> None:
-    """``ε_f(k) = max(ε_l(k), ε_f(k-1))`` while opposed once ``ε_f(k-1) ≥ ε_h``, else the
-    filter's ``ε_l``: the fingers keep closing, do not reopen, and reopen once the thumb or
-    every finger has lost the object; ``ε_h = None`` is the paper's law."""
+def test_the_closing_hold_closes_the_fingers_on_what_is_between_thumb_and_finger() -> None:
+    """``ε_f(k) = 1`` while opposed once ``ε_f(k-1) ≥ ε_h``, else the filter's ``ε_l``: the
+    fingers close to the power grasp on what they feel, stay closed while they feel it, and
+    follow the law again once the thumb or every finger has lost the object; ``ε_h = None``
+    is the paper's law."""
     from fingerflow.fingers import ClosingFilter
 
     dt = 1e-3
     held = ClosingFilter(0.0, dt, hold=0.5)
-    steps = [(0.2, True), (0.6, True), (0.3, True), (0.7, True), (0.1, False), (0.3, True), (0.2, True)]
-    assert [held.update(e, o) for e, o in steps] == [0.2, 0.6, 0.6, 0.7, 0.1, 0.3, 0.2]
+    steps = [(0.2, True), (0.6, False), (0.7, True), (0.3, True), (0.1, False), (0.3, True), (0.2, True)]
+    # below ε_h opposition changes nothing; from ε_h it closes; released, the law again
+    assert [held.update(e, o) for e, o in steps] == [0.2, 0.6, 1.0, 1.0, 0.1, 0.3, 0.2]
     paper = ClosingFilter(0.0, dt)
     assert [paper.update(e, o) for e, o in steps] == [e for e, _ in steps]
-    # with the low-pass: the held value is the filter's own state, so it resumes from there
+    # with the low-pass: released, the fingers open from the power grasp through it
     lagged = ClosingFilter(0.1, dt, hold=0.0)
-    lagged.update(0.8, True)
-    assert lagged.update(0.0, True) == 0.8 and lagged.update(1.0, True) > 0.8
-    before, gain = lagged.value, -np.expm1(-dt / 0.1)
-    assert before is not None
-    assert lagged.update(0.0, False) == pytest.approx(before * (1.0 - gain), abs=1e-15)  # released: the low-pass
+    lagged.update(0.4, True)
+    assert lagged.update(0.0, True) == 1.0
+    gain = -np.expm1(-dt / 0.1)
+    assert lagged.update(0.0, False) == pytest.approx(1.0 - gain, abs=1e-15)
     assert held.update(float("nan"), True) == 0.2  # a value that is not finite changes nothing
     for bad in (-0.1, 1.5, float("nan")):
         with pytest.raises(ValueError, match="hold"):

@@ -36,12 +36,14 @@ finger_gain: [2560.0, 2560.0, 1040.0]
 #   the closing helps where the fingers close too early and costs where the object passes
 #   through the cage fast.
 # - ε_h of the closing hold (ours, `closing_hold`; the core's default null is the paper's law):
-#   once the fingers' ε reaches 0.5 (the middle of the closing; the one value run) it does not
-#   fall while the thumb and a finger feel the object, so the tracker's 30 Hz steps and the
-#   closing's own push do not reopen fingers that hold it. With the arm's lift at the pour
-#   (sequence.yaml) Table 2's FF holds 240 of 294 against 196 (p = 3.6e-8; the 194 starts it
-#   was not built on: 157 against 127), and no experiment loses (docs/results.md, "The closing
-#   hold"); without the lift it adds grasps the pour then presses into the pedestal.
+#   once the fingers' ε has reached 0.5 (the middle of the closing; the one value run) and the
+#   thumb and a finger feel the object, the fingers close to the power grasp and stay closed
+#   while they feel it, so the tracker's 30 Hz steps and the closing's own push do not reopen
+#   fingers that hold it. With the arm's lift at the pour (sequence.yaml) Table 2's FF holds
+#   239 of 294 against 196 with neither (0.7.0; p = 1.7e-7), and the floating hand with
+#   perfect perception grasps 97 of 100 (the law: 98). 0.8.0's hold kept ε where it was
+#   instead of closing: 240 on Table 2, but it froze fingertip pinches the law would reopen
+#   (the floating hand: 89). docs/results.md, "The hold closes the fingers".
 closing_hold: 0.5
 # - x* of Eq. (3): with the hull inflated by r_o (hull.yaml) the extended palm's top lies r_o
 #   above the palm (at -0.005 m), where Table D.9's x*3 = 0.02 m lies for the paper's 5 cm

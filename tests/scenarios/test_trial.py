@@ -96,11 +96,11 @@ def test_a_cylinder_at_rest_at_the_attractor_is_grasped_held_and_poured(tmp_path
         assert np.hypot(x, y) >= b.radius - 0.002 or abs(z) >= b.height / 2 - b.radius - 0.002
 
 
-def test_the_closing_hold_keeps_the_fingers_closing_on_what_thumb_and_finger_feel(tmp_path: Path) -> None:
+def test_the_closing_hold_closes_the_fingers_on_what_thumb_and_finger_feel(tmp_path: Path) -> None:
     """``controller.finger_flow.closing_hold`` reaches the loop: in a roly-poly trial, on every
     tick where the thumb and a finger feel the bottle (:func:`opposed` on the plant's
-    ``τ_ext``) and the fingers' ``ε`` had reached ``ε_h``, it does not fall; and it holds
-    where the law alone would have opened the fingers."""
+    ``τ_ext``) and the fingers' ``ε`` had reached ``ε_h``, the fingers close to the power
+    grasp (``ε`` 1); and it does so where the law alone would have them partly open."""
     from fingerflow.controllers.grasp import opposed
     from fingerflow.scenarios.trial import Trial
 
@@ -115,11 +115,11 @@ def test_the_closing_hold_keeps_the_fingers_closing_on_what_thumb_and_finger_fee
         tick = run.tick()
         if tick.out is not None:
             if felt and last is not None and last >= 0.5:
-                assert tick.closing >= last
-                held += tick.closing > tick.out.closing
+                assert tick.closing == 1.0
+                held += tick.out.closing < 0.95
             last = tick.closing
         run.carrier.step(run.per_tick)
-    assert held > 10  # ticks on which the law alone would have reopened the fingers
+    assert held > 10  # ticks on which the law alone would have left the fingers partly open
 
 
 def test_every_rung_of_the_ladder_starts_from_the_same_hand_pose(tmp_path: Path) -> None:
