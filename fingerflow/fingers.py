@@ -1,7 +1,7 @@
 """The finger motion generator of Sec. 5: closing from the hand cage to the power grasp
 (Eq. (32)-(33), computed by :mod:`fingerflow.kernel`), and what of ours the closing ratio the
 fingers follow may pass through (:class:`ClosingFilter`: a low-pass, and a hold that closes
-the fingers while the thumb and a finger feel the object)."""
+the fingers on what the thumb and a finger feel)."""
 
 from __future__ import annotations
 
@@ -32,11 +32,12 @@ def finger_targets(epsilon: float, hand_cage: FloatArray, power_grasp: FloatArra
 
 class ClosingFilter:
     """The closing ratio the fingers follow: ``ε`` of Eq. (33) through a first-order low-pass
-    of time constant ``τ_ε`` [s], sampled at the control period ``Δt`` [s], and closed to the
-    power grasp while the object is felt between the thumb and a finger (both ours):
+    of time constant ``τ_ε`` [s], sampled at the control period ``Δt`` [s], and closing on
+    toward the power grasp at the rate ``ρ`` [1/s] while the object is felt between the thumb
+    and a finger (both ours):
 
         ε_l(k) = ε_f(k-1) + (1 - exp(-Δt / τ_ε)) (ε(k) - ε_f(k-1)),
-        ε_f(k) = 1  if o(k) and ε_f(k-1) ≥ ε_h,  else ε_l(k),
+        ε_f(k) = min(1, max(ε_l(k), ε_f(k-1) + ρ Δt))  if o(k) and ε_f(k-1) ≥ ε_h,  else ε_l(k),
 
     ``ε_f(0) = ε(0)``, and ``q_{f,r} = ε_f q_{f,d} + (1 - ε_f) q_{f,o}`` (Eq. (32)). ``o(k)`` is
     the opposition the caller senses (:func:`fingerflow.controllers.grasp.opposed`: the thumb
@@ -45,24 +46,27 @@ class ClosingFilter:
     ``ε`` is a steep function of the tracked position (``Q_f``): the tracker's sample steps
     and noise reach the fingers at once, and a grasped object pushed off ``x*`` by the
     closing itself opens them (docs/results.md, "Version 0.6.0", "version 0.7.0"). The
-    low-pass smooths both and lags the closing. The hold closes fingers that have the object
-    between them to the power grasp ``q_{f,d}`` and keeps them there (holding a partial
-    closure instead freezes fingertip pinches that the paper's law would reopen: docs/results.md,
-    "The ladder at 0.8.0"), and lets them reopen (the paper's recovery) once the thumb or
-    every finger has lost the object. ``τ_ε = 0`` passes ``ε`` through and ``ε_h = None``
-    never holds: the paper's law. ``ε_f`` stays in ``[0, 1]``; a value that is not finite
-    leaves ``ε_f`` where it was.
+    low-pass smooths both and lags the closing. The hold keeps fingers that have the object
+    between them from reopening and closes them on to the power grasp ``q_{f,d}`` (``ρ = 0``
+    only keeps them: that freezes fingertip pinches the paper's law would reopen; a step to
+    ``q_{f,d}`` squeezes a large slippery bottle out: docs/results.md, "The hold closes the
+    fingers"), and lets them reopen (the paper's recovery) once the thumb or every finger has
+    lost the object. ``τ_ε = 0`` passes ``ε`` through and ``ε_h = None`` never holds: the
+    paper's law. ``ε_f`` stays in ``[0, 1]``; a value that is not finite leaves ``ε_f`` where
+    it was.
     """
 
-    def __init__(self, time_constant: float, period: float, hold: float | None = None) -> None:
+    def __init__(self, time_constant: float, period: float, hold: float | None = None, hold_rate: float = 0.0) -> None:
         if not (np.isfinite(time_constant) and time_constant >= 0.0):
             raise ValueError(f"time_constant: must be a finite number >= 0 [s], got {time_constant!r}")
         if not (np.isfinite(period) and period > 0.0):
             raise ValueError(f"period: must be a finite number > 0 [s], got {period!r}")
         if hold is not None and not (np.isfinite(hold) and 0.0 <= hold <= 1.0):
             raise ValueError(f"hold: must be a number in [0, 1] or None, got {hold!r}")
+        if not (np.isfinite(hold_rate) and hold_rate >= 0.0):
+            raise ValueError(f"hold_rate: must be a finite number >= 0 [1/s], got {hold_rate!r}")
         self.time_constant, self.period = float(time_constant), float(period)
-        self.hold = None if hold is None else float(hold)
+        self.hold, self.hold_rate = (None if hold is None else float(hold)), float(hold_rate)
         self._gain = 1.0 if time_constant == 0.0 else -float(np.expm1(-period / time_constant))
         self._value: float | None = None
 
@@ -84,7 +88,7 @@ class ClosingFilter:
         else:
             value = last + self._gain * (e - last)
         if last is not None and opposed and self.hold is not None and last >= self.hold:
-            value = 1.0
+            value = min(1.0, max(value, last + self.hold_rate * self.period))
         self._value = value
         return value
 

@@ -54,10 +54,12 @@ class FingerFlowParams:
         closing_time_constant: ``τ_ε`` [s] of the first-order low-pass the fingers' ``ε``
             passes through (:class:`fingerflow.fingers.ClosingFilter`; ours). ``0``: the
             paper's law, ``ε`` of Eq. (33) as it is.
-        closing_hold: ``ε_h`` in ``[0, 1]``: once the fingers' ``ε`` has reached it, the
-            fingers close to the power grasp (``ε = 1``) and stay there while the thumb and
-            another finger both feel the object (the same filter; ours). ``None``: the
-            paper's law, the fingers follow ``ε`` of Eq. (33) whether they feel it or not.
+        closing_hold: ``ε_h`` in ``[0, 1]``: once the fingers' ``ε`` has reached it, it does
+            not fall while the thumb and another finger both feel the object, and rises at
+            ``closing_hold_rate`` (the same filter; ours). ``None``: the paper's law, the
+            fingers follow ``ε`` of Eq. (33) whether they feel the object or not.
+        closing_hold_rate: ``ρ`` [1/s] at which held fingers close on toward the power grasp
+            (``0``: they only keep their ``ε``).
         hand_cage, power_grasp: ``q_{f,o}``, ``q_{f,d}`` [rad] (Eq. (32)).
         compensate_rotation: send ``v = -f_t(x) - ω × x`` instead of ``-f_t(x)``, so the
             object's motion relative to the turning hand is ``f_t`` (ours; paper: false).
@@ -77,6 +79,7 @@ class FingerFlowParams:
     finger_gain: FloatArray
     closing_time_constant: float
     closing_hold: float | None
+    closing_hold_rate: float
     hand_cage: FloatArray
     power_grasp: FloatArray
     compensate_rotation: bool
@@ -92,6 +95,7 @@ class FingerFlowParams:
             ("object_radius", 0.0, False),
             ("object_half_length", 0.0, False),
             ("closing_time_constant", 0.0, False),
+            ("closing_hold_rate", 0.0, False),
             ("max_linear_speed", 0.0, True),
             ("max_angular_speed", 0.0, True),
         ):
@@ -186,6 +190,7 @@ class FingerFlowParams:
             finger_gain=f.raw("finger_gain"),
             closing_time_constant=f.raw("closing_time_constant"),
             closing_hold=f.raw("closing_hold"),
+            closing_hold_rate=f.raw("closing_hold_rate"),
             hand_cage=_finger_vector(f, "hand_cage"),
             power_grasp=_finger_vector(f, "power_grasp"),
             compensate_rotation=f.raw("compensate_rotation"),

@@ -82,29 +82,41 @@ def test_a_step_of_the_tracked_position_reaches_the_fingers_smoothly() -> None:
 
 
 def test_the_closing_hold_closes_the_fingers_on_what_is_between_thumb_and_finger() -> None:
-    """``ε_f(k) = 1`` while opposed once ``ε_f(k-1) ≥ ε_h``, else the filter's ``ε_l``: the
-    fingers close to the power grasp on what they feel, stay closed while they feel it, and
-    follow the law again once the thumb or every finger has lost the object; ``ε_h = None``
-    is the paper's law."""
+    """``ε_f(k) = min(1, max(ε_l(k), ε_f(k-1) + ρ Δt))`` while opposed once ``ε_f(k-1) ≥ ε_h``,
+    else the filter's ``ε_l``: the fingers do not reopen on what they feel and close on at
+    ``ρ``, and follow the law again once the thumb or every finger has lost the object;
+    ``ρ = 0`` only keeps ``ε``; ``ε_h = None`` is the paper's law."""
     from fingerflow.fingers import ClosingFilter
 
-    dt = 1e-3
-    held = ClosingFilter(0.0, dt, hold=0.5)
-    steps = [(0.2, True), (0.6, False), (0.7, True), (0.3, True), (0.1, False), (0.3, True), (0.2, True)]
-    # below ε_h opposition changes nothing; from ε_h it closes; released, the law again
-    assert [held.update(e, o) for e, o in steps] == [0.2, 0.6, 1.0, 1.0, 0.1, 0.3, 0.2]
-    paper = ClosingFilter(0.0, dt)
+    dt = 0.05
+    steps = [(0.2, True), (0.6, False), (0.3, True), (0.3, True), (0.9, True), (0.1, False), (0.3, True)]
+    ramp = ClosingFilter(0.0, dt, hold=0.5, hold_rate=2.0)  # +0.1 a period while held
+    # below ε_h opposition changes nothing; from it ε does not fall and rises by ρ Δt, or
+    # follows a law that closes faster; released, the law again
+    got = [ramp.update(e, o) for e, o in steps]
+    assert got == pytest.approx([0.2, 0.6, 0.7, 0.8, 0.9, 0.1, 0.3], abs=1e-12)
+    assert ramp.update(0.6, True) == pytest.approx(0.6, abs=1e-12)  # from 0.3 < ε_h: not held yet
+    assert [ramp.update(0.0, True) for _ in range(5)] == pytest.approx([0.7, 0.8, 0.9, 1.0, 1.0], abs=1e-12)
+    keep = ClosingFilter(0.0, dt, hold=0.5)  # ρ = 0 (0.8.0's hold): ε kept where it was
+    assert [keep.update(e, o) for e, o in steps] == [0.2, 0.6, 0.6, 0.6, 0.9, 0.1, 0.3]
+    full = ClosingFilter(0.0, dt, hold=0.0, hold_rate=100.0)
+    full.update(0.4, True)
+    assert full.update(0.0, True) == 1.0  # never above the power grasp
+    paper = ClosingFilter(0.0, dt, hold_rate=2.0)
     assert [paper.update(e, o) for e, o in steps] == [e for e, _ in steps]
-    # with the low-pass: released, the fingers open from the power grasp through it
+    # with the low-pass: released, the fingers open from where the hold left them through it
     lagged = ClosingFilter(0.1, dt, hold=0.0)
-    lagged.update(0.4, True)
-    assert lagged.update(0.0, True) == 1.0
+    lagged.update(0.8, True)
+    assert lagged.update(0.0, True) == 0.8
     gain = -np.expm1(-dt / 0.1)
-    assert lagged.update(0.0, False) == pytest.approx(1.0 - gain, abs=1e-15)
-    assert held.update(float("nan"), True) == 0.2  # a value that is not finite changes nothing
+    assert lagged.update(0.0, False) == pytest.approx(0.8 * (1.0 - gain), abs=1e-15)
+    assert ramp.update(float("nan"), True) == ramp.value  # a value that is not finite changes nothing
     for bad in (-0.1, 1.5, float("nan")):
         with pytest.raises(ValueError, match="hold"):
             ClosingFilter(0.0, dt, hold=bad)
+    for bad in (-1.0, float("inf"), float("nan")):
+        with pytest.raises(ValueError, match="hold_rate"):
+            ClosingFilter(0.0, dt, hold=0.5, hold_rate=bad)
 
 
 def test_the_closing_hold_is_a_checked_parameter_the_paper_leaves_off(ff: FingerFlow) -> None:
@@ -114,6 +126,11 @@ def test_the_closing_hold_is_a_checked_parameter_the_paper_leaves_off(ff: Finger
     shipped = load_spec("neodavid").finger_flow
     assert shipped.closing_hold == 0.5 and FingerFlow(shipped).closing_filter(1e-3).hold == 0.5  # neoDavid's
     assert FingerFlow(shipped.with_changes(closing_hold=None)).closing_filter(1e-3).hold is None
+    assert ff.params.closing_hold_rate == 0.0 and shipped.closing_hold_rate == 2.0  # neoDavid's
+    assert FingerFlow(shipped).closing_filter(1e-3).hold_rate == 2.0
     for bad in (1.5, -0.1, "half", float("inf")):
         with pytest.raises(ConfigError, match="closing_hold"):
             shipped.with_changes(closing_hold=bad)
+    for bad in (-0.5, "fast", float("inf")):
+        with pytest.raises(ConfigError, match="closing_hold_rate"):
+            shipped.with_changes(closing_hold_rate=bad)

@@ -17,7 +17,8 @@ stiffness: [20.0, 20.0, 20.0]    # K of Eq. (20) [1/s] (not in the paper: ours)
 object_symmetry: none            # none (the paper: Eq. (20) to R_d exactly) | axis (ours: a cylinder, any spin about its axis)
 finger_gain: [80.0, 1.0, 260.0]  # Q_f of Eq. (33) [1/m^2]
 closing_time_constant: 0.0       # τ_ε [s] of the low-pass on ε (ours; the paper: 0, Eq. (33) as it is)
-closing_hold: null               # ε_h: once ε reached it, the fingers close to q_{f,d} while the thumb and a finger feel the object (ours; the paper: null)
+closing_hold: null               # ε_h: once ε reached it, ε does not fall while the thumb and a finger feel the object (ours; the paper: null)
+closing_hold_rate: 0.0           # ρ [1/s]: and rises at this rate toward the power grasp (ours)
 hand_cage:                       # q_{f,o} [rad]
   thumb:  [-0.524, 0.524, 0.0, 0.0]
   index:  [0.0, 0.524, 0.0, 0.0]

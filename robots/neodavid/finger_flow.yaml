@@ -35,16 +35,18 @@ finger_gain: [2560.0, 2560.0, 1040.0]
 #   33 ms grasps the roly-poly 86, the tabletop's 9 and the swinging bottle 1 of 32. A lag on
 #   the closing helps where the fingers close too early and costs where the object passes
 #   through the cage fast.
-# - ε_h of the closing hold (ours, `closing_hold`; the core's default null is the paper's law):
-#   once the fingers' ε has reached 0.5 (the middle of the closing; the one value run) and the
-#   thumb and a finger feel the object, the fingers close to the power grasp and stay closed
-#   while they feel it, so the tracker's 30 Hz steps and the closing's own push do not reopen
-#   fingers that hold it. With the arm's lift at the pour (sequence.yaml) Table 2's FF holds
-#   239 of 294 against 196 with neither (0.7.0; p = 1.7e-7), and the floating hand with
-#   perfect perception grasps 97 of 100 (the law: 98). 0.8.0's hold kept ε where it was
-#   instead of closing: 240 on Table 2, but it froze fingertip pinches the law would reopen
-#   (the floating hand: 89). docs/results.md, "The hold closes the fingers".
+# - ε_h and ρ of the closing hold (ours, `closing_hold`, `closing_hold_rate`; the core's default
+#   null is the paper's law): once the fingers' ε has reached 0.5 (the middle of the closing;
+#   the one value run) and the thumb and a finger feel the object, it does not fall, and rises
+#   toward the power grasp at 2 /s, the rate at which the paper's law closes these fingers in the
+#   grasps it holds (ε from 0.1 to 0.5 before the confirmation: median 2.1 /s on the arm, 2.0 on
+#   the floating hand; docs/results.md), while they feel it. The tracker's 30 Hz steps and the
+#   closing's own push then do not reopen fingers that hold the object. 0.8.0 only kept ε (ρ = 0),
+#   which freezes fingertip pinches the law reopens (the floating hand with perfect perception:
+#   89 of 100 grasped, the law 98); a step to the power grasp squeezed Table 3's large slippery
+#   bottle out (21 of 60 against 49). docs/results.md, "The hold closes the fingers".
 closing_hold: 0.5
+closing_hold_rate: 2.0
 # - x* of Eq. (3): with the hull inflated by r_o (hull.yaml) the extended palm's top lies r_o
 #   above the palm (at -0.005 m), where Table D.9's x*3 = 0.02 m lies for the paper's 5 cm
 #   bottle; x*3 = 0.03 m lies outside the hull in the cage and in the power grasp for objects

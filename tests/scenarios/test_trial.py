@@ -99,15 +99,16 @@ def test_a_cylinder_at_rest_at_the_attractor_is_grasped_held_and_poured(tmp_path
 def test_the_closing_hold_closes_the_fingers_on_what_thumb_and_finger_feel(tmp_path: Path) -> None:
     """``controller.finger_flow.closing_hold`` reaches the loop: in a roly-poly trial, on every
     tick where the thumb and a finger feel the bottle (:func:`opposed` on the plant's
-    ``τ_ext``) and the fingers' ``ε`` had reached ``ε_h``, the fingers close to the power
-    grasp (``ε`` 1); and it does so where the law alone would have them partly open."""
+    ``τ_ext``) and the fingers' ``ε`` had reached ``ε_h``, it rises by ``ρ Δt`` (or to 1), or
+    more if the law closes faster; and it holds where the law alone would open the fingers."""
     from fingerflow.controllers.grasp import opposed
     from fingerflow.scenarios.trial import Trial
 
     data = load_mapping(SHIPPED["roly_poly"])
-    data["controller"]["finger_flow"]["closing_hold"] = 0.5
+    data["controller"]["finger_flow"].update(closing_hold=0.5, closing_hold_rate=2.0)
     scenario = scenario_from_dict({**data, "duration": 3.0}, tmp_path)
     run = Trial(scenario, 0)
+    step = 2.0 * run.dt
     thumb, tau_min = scenario.robot.finger_mask("thumb"), scenario.sequence.torque_min
     last, held = None, 0
     while run.plant.time < 3.0:
@@ -115,11 +116,11 @@ def test_the_closing_hold_closes_the_fingers_on_what_thumb_and_finger_feel(tmp_p
         tick = run.tick()
         if tick.out is not None:
             if felt and last is not None and last >= 0.5:
-                assert tick.closing == 1.0
-                held += tick.out.closing < 0.95
+                assert tick.closing == pytest.approx(min(1.0, max(tick.out.closing, last + step)), abs=1e-12)
+                held += tick.out.closing < last
             last = tick.closing
         run.carrier.step(run.per_tick)
-    assert held > 10  # ticks on which the law alone would have left the fingers partly open
+    assert held > 10  # ticks on which the law alone would have reopened the fingers
 
 
 def test_every_rung_of_the_ladder_starts_from_the_same_hand_pose(tmp_path: Path) -> None:
