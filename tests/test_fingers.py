@@ -107,9 +107,10 @@ def test_the_closing_hold_closes_the_fingers_on_what_is_between_thumb_and_finger
     # with the low-pass: released, the fingers open from where the hold left them through it
     lagged = ClosingFilter(0.1, dt, hold=0.0)
     lagged.update(0.8, True)
-    assert lagged.update(0.0, True) == 0.8
-    gain = -np.expm1(-dt / 0.1)
-    assert lagged.update(0.0, False) == pytest.approx(0.8 * (1.0 - gain), abs=1e-15)
+    assert lagged.update(0.0, True) == 0.8 and lagged.update(1.0, True) > 0.8  # held: resumes from its state
+    before, gain = lagged.value, -np.expm1(-dt / 0.1)
+    assert before is not None
+    assert lagged.update(0.0, False) == pytest.approx(before * (1.0 - gain), abs=1e-15)  # released: the low-pass
     assert ramp.update(float("nan"), True) == ramp.value  # a value that is not finite changes nothing
     for bad in (-0.1, 1.5, float("nan")):
         with pytest.raises(ValueError, match="hold"):
