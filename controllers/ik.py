@@ -5,14 +5,19 @@ joint gets exactly zero. With ``J = [J_v; J_ω]`` the Jacobian of ``{H}`` in its
 (Pinocchio ``LOCAL``, at the measured configuration) and the body twist ``[v; ω]`` of
 ``FingerFlow.step``, the IK has three priorities (footnote 7: 5 joints cannot track 6-D):
 
-1. translation, exactly: the equality constraint ``J_v q̇ = s v`` with ``s = 1`` whenever
-   the limits allow it, else the largest ``s ∈ [0, 1]`` they allow (``w_s s`` in the cost):
-   the hand then moves slower but keeps the flow's direction, which is what keeps the object
-   off the hull;
-2. orientation, in what the translation leaves free: ``w_r |W (J_ω q̇ - ω)|²``, with
-   ``W = I`` or, given a free axis ``a`` (a cylinder's axis, about which its spin does not
-   matter), ``W = I - (1 - √w_a) a aᵀ``: with ``w_a = 0`` 5 joints have the 3 + 2 they need
-   (the spin about ``a`` then follows from them), with ``w_a > 0`` the spin costs ``w_a w_r``;
+1. the translation's direction, exactly: the equality constraint ``J_v q̇ = s v``, with the
+   share ``s ∈ [0, 1]`` of its speed in the cost as ``s² - w_s s``, a pull of unit weight
+   toward ``s₀ = w_s / 2``: the hand keeps the flow's direction, which is what keeps the object
+   off the hull, at a speed the orientation may take from;
+2. the orientation: ``w_r |W (J_ω q̇ - ω)|²``, with ``W = I`` or, given a free axis ``a`` (a
+   cylinder's axis, about which its spin does not matter), ``W = I - (1 - √w_a) a aᵀ``: with
+   ``w_a = 0`` 5 joints have the 3 + 2 they need (the spin about ``a`` then follows from them),
+   with ``w_a > 0`` the spin costs ``w_a w_r``. With ``w_s ≫ 2`` (10⁴, 0.9.0's constant) the
+   translation comes first at the flow's full speed (``s = 1`` whenever the limits allow it)
+   and the hand turns with whatever joint speed that leaves; on neoDavid that turns the
+   cylinder's axis away from ``ᴴR_d`` while the velocity limits bind. neoDavid's arm runs
+   ``w_s = 1``: at most half the flow's speed, less while the orientation needs the joints
+   (docs/results.md, "The arm gives the turn time");
 3. posture, below both: ``w_p |q̇ - K_p (q_pref - q)|²``, plus damping ``λ |q̇|²``;
 
 subject to the joint limits over one control period, ``q_min + m ≤ q + q̇ dt ≤ q_max - m``
@@ -49,7 +54,6 @@ from fingerflow.robots.pinocchio_model import PinocchioRobot, load_geometry
 from fingerflow._checks import FloatArray, as_array, ready
 
 TRANSLATION_WEIGHT = 1e3  # w_t of the soft QP
-SCALE_WEIGHT = 1e4  # w_s: the translation's scale s outweighs any orientation or posture cost
 _MODES = {ik_kernel.EXACT: "exact", ik_kernel.LIMITED: "limited", ik_kernel.SCALED: "scaled"}
 
 
@@ -214,9 +218,9 @@ class DifferentialIK(ArmIK):
         self._g, self._h = np.zeros((k, n + 1)), np.full(k, np.inf)  # the body's rows in [q̇; s]
         self._reg2 = 2.0 * (p.posture_weight + p.damping) * np.eye(n)
         self._hess = np.zeros((n + 1, n + 1))
-        self._hess[n, n] = 2.0  # s ∈ [0, 1] with pull w_s ≫ 1: at its bound 1 whenever feasible
+        self._hess[n, n] = 2.0  # s² - w_s s, s ∈ [0, 1]: a pull toward w_s / 2
         self._grad = np.zeros(n + 1)
-        self._grad[n] = -SCALE_WEIGHT
+        self._grad[n] = -p.scale_weight
         rate = p.posture_weight * p.posture_gain
         self._two_pull = 2.0 * rate * self.posture
         self._weights = np.array(

@@ -31,6 +31,7 @@ class IKParams:
     # no defaults here: the one source of every default is controllers/ik.yaml (IKParams.default())
     solver: str
     orientation_weight: float
+    scale_weight: float
     free_axis_weight: float
     posture_weight: float
     posture_gain: float
@@ -50,6 +51,13 @@ class IKParams:
     @staticmethod
     def from_yaml(path: str | Path) -> IKParams:
         return IKParams.from_dict(load_mapping(path))
+
+    @staticmethod
+    def for_robot(robot: RobotSpec, overrides: dict[str, Any] | None = None, where: str = "ik") -> IKParams:
+        """``controllers/ik.yaml`` under the robot's own IK file (``robot.yaml``'s ``ik``, if it
+        names one), under ``overrides``."""
+        own = load_mapping(robot.ik_file) if robot.ik_file is not None else {}
+        return IKParams.from_dict(deep_merge(own, overrides or {}), where)
 
     @staticmethod
     def from_dict(data: Any, where: str = "ik") -> IKParams:
@@ -85,6 +93,7 @@ class IKParams:
 # (minimum, exclusive, maximum) of each number of IKParams
 _IK_BOUNDS: dict[str, tuple[float, bool, float | None]] = {
     "orientation_weight": (0.0, False, None),
+    "scale_weight": (0.0, True, None),
     "free_axis_weight": (0.0, False, 1.0),
     "posture_weight": (0.0, False, None),
     "posture_gain": (0.0, False, None),

@@ -85,6 +85,9 @@ def spec_from_dict(data: Any, base: Path) -> RobotSpec:
     sequence_raw = f.raw("sequence")
     if not isinstance(sequence_raw, str) or not (base / sequence_raw).is_file():
         raise ConfigError(f"robot.sequence: must name the robot's grasp-sequence file, got {sequence_raw!r}")
+    ik_raw = f.raw("ik", None)
+    if ik_raw is not None and (not isinstance(ik_raw, str) or not (base / ik_raw).is_file()):
+        raise ConfigError(f"robot.ik: must name the robot's IK file (over controllers/ik.yaml), got {ik_raw!r}")
 
     frames = Fields(f.raw("frames"), "robot.frames")
     hand_frame, camera_frame, palm_link = frames.raw("hand"), frames.raw("camera"), frames.raw("palm")
@@ -178,4 +181,5 @@ def spec_from_dict(data: Any, base: Path) -> RobotSpec:
         folder=base,
         finger_flow_file=base / ff_raw,
         sequence_file=base / sequence_raw,
+        ik_file=None if ik_raw is None else base / ik_raw,
     )

@@ -107,6 +107,7 @@ class RobotSpec:
         unlocked: the arm joints locked in ``robot.yaml`` and made active (:meth:`with_unlocked`).
         sequence_file: the robot's grasp-sequence file (``sequence.yaml``: the pouring and
             placing postures of its active arm joints, how many finger joints confirm a grasp).
+        ik_file: the robot's IK file over ``controllers/ik.yaml`` (``ik.yaml``), or ``None``.
     """
 
     name: str
@@ -128,6 +129,7 @@ class RobotSpec:
     finger_flow_file: Path = ROBOTS_DIR
     unlocked: tuple[str, ...] = ()
     sequence_file: Path = ROBOTS_DIR
+    ik_file: Path | None = None
 
     def with_unlocked(self, names: tuple[str, ...] | list[str]) -> RobotSpec:
         """This robot with some locked arm joints made active (appended to ``arm_active`` in

@@ -10,7 +10,7 @@
     controller:
       kind: ff                  # ff | pbvs | open_loop_ff
       rate_hz: 1000
-      ik: {solver: daqp}        # any field of controllers/ik.yaml
+      ik: {solver: daqp}        # any field of controllers/ik.yaml or the robot's ik.yaml
       finger_flow: {}           # any Finger Flow field over the robot's (the paper's by default)
       object_velocity: false    # true: feed the tracked object's velocity forward (χ_o of Eq. (21))
     object: {radius: 0.025, height: 0.3, mass: 0.5, friction: 0.8, com_offset: 0.0, round_base: false}
@@ -214,7 +214,7 @@ def _controller(c: Fields, robot: RobotSpec, bottle: GraspObject) -> ControllerS
     (over the robot's own file, itself over the paper's values; ``r_o`` is the object's radius
     and ``L`` its axis' half-length as a capsule, Assumption 1: the tracker knows the object,
     unless the file says otherwise)."""
-    ik = IKParams.from_dict(_mapping(c, "ik"), "controller.ik")  # over controllers/ik.yaml
+    ik = IKParams.for_robot(robot, _mapping(c, "ik"), "controller.ik")  # over the robot's and controllers/ik.yaml
     given = _mapping(c, "finger_flow")
     radius = given.get("object_radius", bottle.radius)
     half_length = cylinder_half_length(bottle.height, radius) if isinstance(radius, (int, float)) else 0.0

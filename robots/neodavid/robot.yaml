@@ -3,6 +3,7 @@ name: neodavid
 urdf: neodavid.urdf
 finger_flow: finger_flow.yaml    # Finger Flow parameters for this hand (the paper's, with hull.yaml)
 sequence: sequence.yaml          # grasp confirmation and pour/place postures (over controllers/sequence.yaml)
+ik: ik.yaml                      # the differential IK's parameters (over controllers/ik.yaml)
 frames:
   hand: hand                     # {H}
   camera: camera                 # {C}

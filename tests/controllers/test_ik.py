@@ -235,3 +235,47 @@ def test_a_free_axis_gives_the_five_joints_the_turn_of_the_axis(
     assert ik.solve(ik.arm.home, np.zeros(6), free_axis=np.array([1.0, np.inf, 0.0])).mode == "bad_input"
     zero = ik.solve(ik.arm.home, np.ones(6) * 0.01, free_axis=np.zeros(3))  # no direction: nothing is free
     assert np.allclose(zero.velocity, ik.solve(ik.arm.home, np.ones(6) * 0.01).velocity)
+
+
+def test_the_scale_weight_trades_the_translations_speed_for_the_turn(
+    neodavid_robot: PinocchioRobot, rng: np.random.Generator
+) -> None:
+    """``s² - w_s s`` pulls the translation's speed share toward ``w_s / 2``: at 10⁴ (the core's)
+    the translation keeps the flow's full speed and the turn gets what the joints' speed limits
+    leave; at 1 (neoDavid's) the hand moves at half the speed where nothing binds, and where the
+    limits bind it gives up more of it for the turn. The direction is exact either way (but in
+    the soft mode, which slides along a blocking limit)."""
+    base = dataclasses.replace(IKParams.default(), posture_weight=0.0)
+    strict = DifferentialIK(neodavid_robot, dataclasses.replace(base, scale_weight=1.0e4))
+    half = DifferentialIK(neodavid_robot, dataclasses.replace(base, scale_weight=1.0))
+    span = strict.arm.upper - strict.arm.lower
+    slow = fast = 0
+    errors: list[tuple[float, float]] = []
+    for _ in range(300):
+        q = rng.uniform(strict.arm.lower + 0.2 * span, strict.arm.upper - 0.2 * span)
+        x, axis = rng.uniform(-0.2, 0.2, 3), rng.normal(size=3)
+        for size, count in ((0.02, "slow"), (3.0, "fast")):
+            twist = rng.normal(size=6) * size
+            a, b = strict.solve(q, twist, x, free_axis=axis), half.solve(q, twist, x, free_axis=axis)
+            for res in (a, b):  # the hand point at x moves along the flow's direction exactly
+                if res.mode not in ("exact", "limited", "scaled"):  # soft: sliding along a limit
+                    continue
+                jac = strict.arm.jacobian(q)
+                moved = jac[:3] @ res.velocity + np.cross(jac[3:] @ res.velocity, x)
+                target = twist[:3] + np.cross(twist[3:], x)
+                assert np.allclose(moved, res.scale * target, atol=1e-8 * (1.0 + np.linalg.norm(target)))
+            if a.mode == "exact" and count == "slow":  # nothing binds: full speed, and half
+                assert a.scale == 1.0 and abs(b.scale - 0.5) < 1e-6, (a.scale, b.scale)
+                slow += 1
+            main_qp = ("limited", "scaled")  # not soft: below s_min the soft QP slides along a limit
+            if a.mode in main_qp and b.mode in main_qp and count == "fast":  # the speed limits bind
+                assert b.scale <= a.scale + 1e-9  # the argmin of s is monotone in w_s
+                turn = np.eye(3) - np.outer(axis, axis) / (axis @ axis)
+                jac = strict.arm.jacobian(q)
+                err_a = np.linalg.norm(turn @ (jac[3:] @ a.velocity - twist[3:]))
+                err_b = np.linalg.norm(turn @ (jac[3:] @ b.velocity - twist[3:]))
+                errors.append((float(err_a), float(err_b)))
+                fast += 1
+    assert slow > 150 and fast > 100, (slow, fast)
+    err = np.array(errors)  # the turn the limits leave the hand, [rad/s]: at 10⁴, at 1
+    assert np.median(err[:, 1]) < 0.5 * np.median(err[:, 0]), np.median(err, axis=0)

@@ -46,6 +46,8 @@ def test_bad_fields_are_named() -> None:
     [
         ("damping", -1.0, r"damping: must be > 0.0, got -1.0$"),
         ("velocity_scale", 2.0, r"velocity_scale: must be <= 1.0, got 2.0$"),
+        ("scale_weight", 0.0, r"scale_weight: must be > 0.0, got 0.0$"),
+        ("scale_weight", float("nan"), r"scale_weight: must be finite, got nan$"),
         ("orientation_weight", "heavy", r"orientation_weight: must be a number, got 'heavy'$"),
         ("solver", "", r"solver: must be a solver name, got ''$"),
     ],
@@ -75,3 +77,29 @@ def test_the_sequence_parameters_check_themselves() -> None:
             dataclasses.replace(seq, **changes)
     whole: dict[str, Any] = {"joints_min": 6.0}
     assert dataclasses.replace(seq, **whole).joints_min == 6
+
+
+def test_a_robot_names_its_own_ik_parameters(tmp_path: Any) -> None:
+    """neoDavid's robot.yaml names ik.yaml over controllers/ik.yaml; a scenario's
+    controller.ik goes over both; a robot without one gets the core's; a bad name is refused."""
+    import shutil
+
+    from fingerflow.robots.load import load_spec
+
+    neodavid = load_spec("neodavid")
+    assert neodavid.ik_file is not None and neodavid.ik_file.name == "ik.yaml"
+    assert IKParams.for_robot(neodavid).scale_weight == 1.0
+    assert IKParams.default().scale_weight == 1.0e4
+    assert IKParams.for_robot(neodavid, {"scale_weight": 50.0}).scale_weight == 50.0
+    assert IKParams.for_robot(neodavid).orientation_weight == IKParams.default().orientation_weight
+    assert load_spec("allegro_xarm7").ik_file is None
+    assert IKParams.for_robot(load_spec("allegro_xarm7")) == IKParams.default()
+    with pytest.raises(ConfigError, match=r"^controller.ik.scale_weight: must be > 0.0, got -1.0$"):
+        IKParams.for_robot(neodavid, {"scale_weight": -1.0}, "controller.ik")
+    folder = tmp_path / "robot"
+    shutil.copytree(neodavid.folder, folder)
+    text = (folder / "robot.yaml").read_text()
+    (folder / "robot.yaml").write_text(text.replace("ik: ik.yaml", "ik: missing.yaml"))
+    message = r"robot.ik: must name the robot's IK file \(over controllers/ik.yaml\), got 'missing.yaml'"
+    with pytest.raises(ConfigError, match=message):
+        load_spec(folder / "robot.yaml")

@@ -48,6 +48,7 @@ def _robot_yaml(tmp_path: Path, **changes: object) -> Path:
     data["sequence"] = (
         str(ROBOTS_DIR / "neodavid" / "sequence.yaml") if "sequence" not in changes else changes["sequence"]
     )
+    data["ik"] = str(ROBOTS_DIR / "neodavid" / "ik.yaml") if "ik" not in changes else changes["ik"]
     path = tmp_path / "robot.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path

@@ -29,8 +29,9 @@ def test_a_short_trial_runs_and_reports(kind: str, tmp_path: Path) -> None:
     assert saved["q"].shape[1] == len(scenario.robot.full_joints) and len(saved["t"]) >= 40
     distance = np.linalg.norm(saved["x"] - saved["attractor"], axis=1)  # object to x*, in {H}
     assert np.allclose(row["start_x"], saved["x"][0])
-    # Finger Flow brings the object toward x* (the handover's holder may carry it off again)
-    assert distance.min() < 0.9 * distance[0]
+    # Finger Flow brings the object toward x* (the handover's holder may carry it off again;
+    # neoDavid's arm runs at most half the flow's speed, robots/neodavid/ik.yaml: 9 % in 0.5 s)
+    assert distance.min() < 0.95 * distance[0]
     assert row["closest_distance"] <= distance.min() + 1e-9  # every tick, not only the recorded ones
     assert row["closest_distance"] > distance.min() - 0.01
     assert not row["held"] and row["time_to_grasp"] is None and row["outcome"] != "success"
@@ -106,12 +107,12 @@ def test_the_closing_hold_closes_the_fingers_on_what_thumb_and_finger_feel(tmp_p
 
     data = load_mapping(SHIPPED["roly_poly"])
     data["controller"]["finger_flow"].update(closing_hold=0.5, closing_hold_rate=2.0)
-    scenario = scenario_from_dict({**data, "duration": 3.0}, tmp_path)
+    scenario = scenario_from_dict({**data, "duration": 4.0}, tmp_path)  # trial 0 is held from 3.1 s
     run = Trial(scenario, 0)
     step = 2.0 * run.dt
     thumb, tau_min = scenario.robot.finger_mask("thumb"), scenario.sequence.torque_min
     last, held = None, 0
-    while run.plant.time < 3.0:
+    while run.plant.time < 4.0:
         felt = opposed(run.plant.finger_torques(None), thumb, tau_min)
         tick = run.tick()
         if tick.out is not None:
