@@ -145,6 +145,9 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
         "clearance_object_radius_m": r_o,
         **{f"clearance_eps_{e:g}": c.clearance for e, c in clear.items()},
         "clearance_worst_overlap_cage_m": clear[0.0].worst_overlap_m,
+        # the link least cleared at each closing and its share (where a hull's tuning starts)
+        **{f"clearance_eps_{e:g}_worst_link": min(c.by_link, key=c.by_link.__getitem__) for e, c in clear.items()},
+        **{f"clearance_eps_{e:g}_worst_link_share": min(c.by_link.values()) for e, c in clear.items()},
     }
 
 

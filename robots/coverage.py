@@ -133,10 +133,12 @@ def hand_primitives(robot: PinocchioRobot, q_full: FloatArray) -> list[Primitive
     return out
 
 
-def surface_points(primitives: list[Primitive], n: int, rng: np.random.Generator) -> FloatArray:
-    """``n`` points uniform by area on the outer surface of the union of primitives."""
+def surface_points(primitives: list[Primitive], n: int, rng: np.random.Generator) -> tuple[FloatArray, np.ndarray]:
+    """``n`` points uniform by area on the outer surface of the union of primitives, and the
+    index of the primitive each lies on."""
     areas = np.array([p.area() for p in primitives])
     chunks: list[FloatArray] = []
+    owners: list[np.ndarray] = []
     total, draw = 0, n
     while total < n:
         kind = rng.choice(len(primitives), size=draw, p=areas / areas.sum())
@@ -147,9 +149,11 @@ def surface_points(primitives: list[Primitive], n: int, rng: np.random.Generator
                 if j != i:
                     keep &= other.signed_distance(pts) >= -1e-9
             chunks.append(pts[keep])
+            owners.append(np.full(int(keep.sum()), i))
             total += int(keep.sum())
-    out = np.concatenate(chunks)
-    return out[rng.permutation(len(out))[:n]]
+    out, owner = np.concatenate(chunks), np.concatenate(owners)
+    order = rng.permutation(len(out))[:n]
+    return out[order], owner[order]
 
 
 def outward_normals(primitives: list[Primitive], points: FloatArray, step: float = 1e-6) -> FloatArray:
@@ -173,6 +177,7 @@ class Clearance:
     clearance: float  # share of the hand's surface an object of radius r_o at Γ >= 1 cannot reach
     worst_overlap_m: float  # largest first-order depth by which such an object overlaps the hand
     object_radius: float  # r_o [m]
+    by_link: dict[str, float]  # the same share of each link's surface (the links of the palm's subtree)
 
 
 def clearance(
@@ -187,12 +192,14 @@ def clearance(
     prims = hand_primitives(robot, q_full)
     q_fingers = q_full[len(robot.spec.arm_joints) :]
     hull = HandHull(robot.spec.finger_flow.hull, q_fingers, object_radius=object_radius)
-    pts = surface_points(prims, surface_samples, rng)
+    pts, owner = surface_points(prims, surface_samples, rng)
     offset = pts + object_radius * outward_normals(prims, pts)
     gamma = hull.gamma(offset)
     clear = gamma <= 1.0 + GAMMA_TOLERANCE
     worst = float(np.max((np.sqrt(gamma[~clear]) - 1.0) * hull.half_width)) if np.any(~clear) else 0.0
-    return Clearance(clearance=float(clear.mean()), worst_overlap_m=worst, object_radius=object_radius)
+    link = np.array([prims[i].link for i in owner])
+    by_link = {name: float(clear[link == name].mean()) for name in sorted(set(link.tolist()))}
+    return Clearance(clearance=float(clear.mean()), worst_overlap_m=worst, object_radius=object_radius, by_link=by_link)
 
 
 @dataclass(frozen=True)
@@ -215,7 +222,7 @@ def coverage(
     prims = hand_primitives(robot, q_full)
     q_fingers = q_full[len(robot.spec.arm_joints) :]
     hull = HandHull(robot.spec.finger_flow.hull, q_fingers, object_radius=0.0)
-    pts = surface_points(prims, surface_samples, rng)
+    pts, _ = surface_points(prims, surface_samples, rng)
     gamma = hull.gamma(pts)
     inside = gamma <= 1.0 + GAMMA_TOLERANCE
     worst = float(np.max((np.sqrt(gamma[~inside]) - 1.0) * hull.half_width)) if np.any(~inside) else 0.0

@@ -5,7 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from fingerflow.robots.check import hull_coverage
-from fingerflow.robots.coverage import Primitive, coverage, surface_points
+from fingerflow.robots.coverage import Primitive, coverage, hand_links, surface_points
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.spec import RobotSpec
 
@@ -52,8 +52,9 @@ def test_outer_surface_only() -> None:
     rng = np.random.default_rng(0)
     box = Primitive("box", (0.05, 0.05, 0.05), np.eye(4))
     ball = Primitive("sphere", (0.02,), np.eye(4))
-    pts = surface_points([box, ball], 3000, rng)
+    pts, owner = surface_points([box, ball], 3000, rng)
     assert len(pts) == 3000 and np.all(np.isclose(np.max(np.abs(pts), axis=1), 0.05))
+    assert np.all(owner == 0)  # every point on the box
 
 
 def test_neodavid_hull_covers_its_hand_in_the_cage(neodavid: RobotSpec, rng: np.random.Generator) -> None:
@@ -61,6 +62,10 @@ def test_neodavid_hull_covers_its_hand_in_the_cage(neodavid: RobotSpec, rng: np.
     assert figures["coverage_cage"] >= 0.95
     assert figures["surface_points"] >= 5000
     assert 0.0 < figures["void_cage"] < 1.0
+    links = hand_links(PinocchioRobot(neodavid))
+    for eps in ("0", "0.25", "0.5", "0.75", "1"):  # the least cleared link, no better than the whole
+        assert figures[f"clearance_eps_{eps}_worst_link"] in links
+        assert 0.0 <= figures[f"clearance_eps_{eps}_worst_link_share"] <= figures[f"clearance_eps_{eps}"]
 
 
 def test_coverage_falls_with_a_thinner_hull(neodavid: RobotSpec, rng: np.random.Generator) -> None:
