@@ -132,6 +132,7 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
     mids = [coverage(robot, at(cage + (power - cage) * s), rng) for s in np.linspace(0, 1, between + 2)[1:-1]]
     r_o = spec.finger_flow.object_radius
     clear = {e: clearance(robot, at(cage + (power - cage) * e), rng, r_o) for e in (0.0, 0.25, 0.5, 0.75, 1.0)}
+    worst = {e: min(c.by_link.items(), key=lambda item: item[1]) for e, c in clear.items()}
     return {
         "coverage_cage": c_cage.coverage,
         "void_cage": c_cage.void,
@@ -146,8 +147,8 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
         **{f"clearance_eps_{e:g}": c.clearance for e, c in clear.items()},
         "clearance_worst_overlap_cage_m": clear[0.0].worst_overlap_m,
         # the link least cleared at each closing and its share (where a hull's tuning starts)
-        **{f"clearance_eps_{e:g}_worst_link": min(c.by_link, key=c.by_link.__getitem__) for e, c in clear.items()},
-        **{f"clearance_eps_{e:g}_worst_link_share": min(c.by_link.values()) for e, c in clear.items()},
+        **{f"clearance_eps_{e:g}_worst_link": link for e, (link, _) in worst.items()},
+        **{f"clearance_eps_{e:g}_worst_link_share": share for e, (_, share) in worst.items()},
     }
 
 

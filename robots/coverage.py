@@ -197,7 +197,7 @@ def clearance(
     gamma = hull.gamma(offset)
     clear = gamma <= 1.0 + GAMMA_TOLERANCE
     worst = float(np.max((np.sqrt(gamma[~clear]) - 1.0) * hull.half_width)) if np.any(~clear) else 0.0
-    link = np.array([prims[i].link for i in owner])
+    link = np.array([prim.link for prim in prims])[owner]  # the link of each point
     by_link = {name: float(clear[link == name].mean()) for name in sorted(set(link.tolist()))}
     return Clearance(clearance=float(clear.mean()), worst_overlap_m=worst, object_radius=object_radius, by_link=by_link)
 
