@@ -16,7 +16,6 @@ from fingerflow.scenarios.spec import SHIPPED, load_scenario
 from fingerflow.scenarios.trial import run_trial
 from fingerflow.viz import replay
 from fingerflow.viz.live import LiveView
-from fingerflow.viz.scene import COLOURS
 from fingerflow.viz.window import live, stop
 
 CHROMIUM = Path("/usr/bin/chromium")
@@ -71,19 +70,28 @@ def _check_scene(page: Any) -> None:
     assert nodes["robot"] > 20 and nodes["hull"] >= 1 and nodes["flow"] >= 1, nodes
 
 
-def _check_picture(page: Any, path: Path) -> None:
+def _screenshot(page: Any, path: Path) -> np.ndarray:
     page.wait_for_timeout(1500)
     page.screenshot(path=str(path))
     import matplotlib.image as mpimg
 
-    image = (mpimg.imread(path)[..., :3] * 255).astype(int)
+    return (mpimg.imread(path)[..., :3] * 255).astype(int)
+
+
+def _check_picture(page: Any, path: Path) -> None:
+    image = _screenshot(page, path)
     colours = np.unique(image.reshape(-1, 3), axis=0)
     assert len(colours) > 500, len(colours)
-    red = np.array([(COLOURS["object"] >> s) & 0xFF for s in (16, 8, 0)])
     r, g, b = image[..., 0], image[..., 1], image[..., 2]
     hull = (b - r > 40) & (b - g > 15)  # the hull's translucent blue over the grey background
     assert hull.sum() > 300, hull.sum()
-    assert np.any(np.all(np.abs(image - red) < 60, axis=-1)), "the object's red is not on screen"
+    # The object is drawn where it is, seen through the hull or not: hiding it changes the picture
+    # there (its colour depends on what covers it, so the test does not ask for its red).
+    page.evaluate("viewer.set_property(['meshcat', 'fingerflow', 'object'], 'visible', false); viewer.set_dirty()")
+    hidden = _screenshot(page, path.with_name(path.stem + "_no_object.png"))
+    page.evaluate("viewer.set_property(['meshcat', 'fingerflow', 'object'], 'visible', true); viewer.set_dirty()")
+    changed = np.any(np.abs(image - hidden) > 30, axis=-1)
+    assert changed.sum() > 200, ("hiding the object changes too few pixels", int(changed.sum()))
 
 
 def test_an_exported_replay_opens_offline_and_seeks_to_the_recorded_pose(
