@@ -130,7 +130,7 @@ def test_the_live_viewer_shows_a_streamed_trial_and_a_taken_port_moves_on(browse
         for trial in (0, 1):  # the second trial redraws its own table and object
             run_trial(scenario, trial, None, view)
         view.finish()
-        assert view.frames >= 2 and view.spent_total <= 0.1 * view.wall_total + 0.2
+        assert view.frames >= 2  # the budget's own test is tests/viz/test_live.py (no timing of this machine)
         page, errors = _open(browser, first.url())
         _check_scene(page)
         _check_picture(page, tmp_path / "live.png")
