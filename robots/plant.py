@@ -287,15 +287,23 @@ class Plant:
         current = self.data.mocap_pos[m]
         self.data.mocap_pos[m] = current + np.clip(np.asarray(target) - current, -max_step, max_step)
 
-    def sees(self, body: str, frame: str = "camera") -> bool:
-        """Whether the line of sight from a frame (the head camera) to a body's centre meets
-        that body first (``mj_ray`` over all geoms but the camera's own)."""
+    def visible_share(self, body: str, points: FloatArray, frame: str = "camera") -> float:
+        """The share of ``points`` (n, 3), given in the body's frame [m], whose line of sight from
+        a frame (the head camera) meets that body first (``mj_multiRay`` over every geom but the
+        frame's own body's)."""
         target = self._body_id(body)
-        eye = self.frame_pose(frame)[:3, 3]
-        direction = self.data.xpos[target] - eye
-        geom = np.array([-1], dtype=np.int32)
-        distance = mujoco.mj_ray(self.model, self.data, eye, direction, None, 1, self.index.frames[frame], geom)
-        return bool(distance >= 0 and int(self.model.geom_bodyid[geom[0]]) == target)
+        eye = self.frame_pose(frame)[:3, 3].copy()
+        pose = self._pose(target)
+        n = len(points)
+        directions = np.ascontiguousarray((points @ pose[:3, :3].T + pose[:3, 3] - eye).reshape(-1))
+        geoms, distances = np.full(n, -1, dtype=np.int32), np.zeros(n)
+        exclude = self.index.frames[frame]
+        mujoco.mj_multiRay(
+            self.model, self.data, eye, directions, None, 1, exclude, geoms, distances, None, n, mujoco.mjMAXVAL
+        )
+        hit = (distances >= 0) & (geoms >= 0)
+        first = self.model.geom_bodyid[np.where(hit, geoms, 0)] == target
+        return float(np.count_nonzero(hit & first)) / n
 
     def contact_torques(self, touching: str | None = None) -> FloatArray:
         """``τ_ext``: the generalised force on each joint (full order) [N m] of the contacts

@@ -91,6 +91,19 @@ class GraspObject:
         if self.rope_length is not None:
             positive("bottle.rope_length", self.rope_length)
 
+    def sight_points(self, slices: int = 5, ring: int = 4, ring_radius: float = 0.6) -> FloatArray:
+        """Points inside the bottle, in its body frame [m] (n, 3), that a camera's line of sight
+        is tested against (the tracker's occlusion): the axis point and ``ring`` points at
+        ``ring_radius`` of the radius around it at the middle of each of ``slices`` equal slices
+        of the length. A ray to a point inside the bottle meets its near surface first unless
+        something is in between, so the share of clear rays is the share of the bottle in view,
+        whatever side the camera sees it from."""
+        z = -self.height / 2 + self.height * (np.arange(slices) + 0.5) / slices
+        angles = 2 * np.pi * np.arange(ring) / ring
+        around = np.vstack([np.zeros(2), ring_radius * self.radius * np.c_[np.cos(angles), np.sin(angles)]])
+        out: FloatArray = np.array([[x, y, zk] for zk in z for x, y in around], dtype=np.float64)
+        return out
+
     def inertia(self) -> FloatArray:
         """Principal moments [kg m^2] about the centre of mass: those of the homogeneous
         cylinder about its centre, also for an offset centre of mass (an approximation: a

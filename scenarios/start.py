@@ -291,15 +291,16 @@ def _unreachable(
         placed_by = "setup.table_centre and setup.grid_span" if scenario.kind == "tabletop" else "setup.start_distance"
         return f"object beyond the arm's reach of {reach:.2f} m ({placed_by})"
     scene = Scene(table=placed.table, bottle=placed.bottle, **placed.scene_options)
-    if not _clear_start(robot.spec, scene, q):
+    if not _clear_start(robot.spec, scene, q, scenario.tracker.min_visible):
         return "hand not clear of the scene, below the table's top or object out of view"
     return None
 
 
-def _clear_start(spec: Any, scene: Scene, q_arm: FloatArray) -> bool:
+def _clear_start(spec: Any, scene: Scene, q_arm: FloatArray, min_visible: float) -> bool:
     """Whether the arm at ``q_arm`` keeps the hand clear of the scene, above the object's
-    support, and sees the object; judged on the arm whatever carries the hand in the trial,
-    so every rung of the ladder study starts from the same hand poses.
+    support, and shows the object to the tracker (at least ``min_visible`` of its sight points
+    in the head camera's view, the tracker's own test); judged on the arm whatever carries the
+    hand in the trial, so every rung of the ladder study starts from the same hand poses.
 
     *Above the support*: every geom of the hand (palm and fingers) has its centre above the
     table's top. The paper starts the arm "above the table" (Sec. 6.1) and the simulation
@@ -319,7 +320,8 @@ def _clear_start(spec: Any, scene: Scene, q_arm: FloatArray) -> bool:
         hand = np.isin(plant.model.geom_bodyid, plant.index.hand_bodies)
         if float(plant.data.geom_xpos[hand, 2].min()) <= scene.table.height:
             return False
-    return plant.sees("bottle")
+    assert scene.bottle is not None
+    return plant.visible_share("bottle", scene.bottle.sight_points()) >= min_visible
 
 
 def hand_start_x(setup: Setup, robot: PinocchioRobot, scenario: Scenario) -> FloatArray:

@@ -2,7 +2,9 @@
 
 It samples the object's true pose in the camera frame ``{C}`` at ``rate_hz`` (30 Hz in the
 paper), adds position and orientation noise, drops a sample with probability ``dropout``
-or when the line of sight from the camera to the object is blocked (``occluded``), and
+or when less than ``min_visible`` of the object is in the camera's view (``visible``: the
+share of its sight points whose line of sight is clear; M3T, region- and depth-based, keeps a
+partly hidden object: a thumb across the bottle's middle does not lose it), and
 delivers each sample ``latency`` seconds after it was taken. The controller sees only
 :meth:`Tracker.estimate`: the newest delivered measurement, held while it is younger than
 ``hold_time``; after that the track is *lost* (the loop stops the arm until it returns),
@@ -31,7 +33,9 @@ class TrackerParams:
     """The tracker model. rate_hz [Hz]; latency [s]; position_noise [m] (σ per axis);
     orientation_noise_deg [deg] (σ of the angle of a random-axis rotation); dropout (share of
     samples lost); hold_time [s] (how long the last estimate is used before the track counts
-    as lost); occlusion (whether the line of sight is tested); perfect: the true pose at every
+    as lost); occlusion (whether the line of sight is tested); min_visible (the least share of
+    the object in view for a sample to be taken, ours: the tracker keeps an object while at least
+    half of it shows); perfect: the true pose at every
     control tick (no rate, latency, noise, dropout or occlusion: the ladder study's perfect
     perception)."""
 
@@ -42,6 +46,7 @@ class TrackerParams:
     dropout: float = 0.0
     hold_time: float = 0.3
     occlusion: bool = True
+    min_visible: float = 0.5
     perfect: bool = False
 
     def __post_init__(self) -> None:
@@ -74,6 +79,7 @@ _BOUNDS: dict[str, tuple[float, bool, float | None]] = {
     "orientation_noise_deg": (0.0, False, None),
     "dropout": (0.0, False, 1.0),
     "hold_time": (0.0, False, 3600.0),
+    "min_visible": (0.0, True, 1.0),
 }
 
 
@@ -115,7 +121,7 @@ class Tracker:
 
     params: TrackerParams
     rng: np.random.Generator
-    occluded: Callable[[], bool] | None = None  # the line-of-sight test, if any
+    visible: Callable[[], float] | None = None  # the share of the object in view [0, 1], if tested
     counts: TrackerCounts = field(default_factory=TrackerCounts)
 
     def __post_init__(self) -> None:
@@ -140,7 +146,7 @@ class Tracker:
             if p.dropout and self.rng.random() < p.dropout:
                 self.counts.dropped += 1
                 continue
-            if p.occlusion and self.occluded is not None and self.occluded():
+            if p.occlusion and self.visible is not None and self.visible() < p.min_visible:
                 self.counts.occluded += 1
                 continue
             pose = np.array(true_pose_in_camera, dtype=np.float64)

@@ -67,8 +67,12 @@ class Trial:
         # whose contacts τ_ext counts (None: every contact outside the robot)
         self._torque_body = "bottle" if scenario.torque_source == "object" else None
         plant.push(setup.bottle_velocity)  # from rest
+        assert setup.scene.bottle is not None
+        sight = setup.scene.bottle.sight_points()
         self.tracker = Tracker(
-            scenario.tracker, trial_rng(scenario, trial + 1_000_003), occluded=lambda: not plant.sees("bottle")
+            scenario.tracker,
+            trial_rng(scenario, trial + 1_000_003),
+            visible=lambda: plant.visible_share("bottle", sight),
         )
         self.per_tick = round(1.0 / (scenario.controller.rate_hz * plant.timestep))
         self.dt = self.per_tick * plant.timestep

@@ -52,11 +52,11 @@ def test_noise_has_the_given_spread(rng: np.random.Generator) -> None:
 def test_dropouts_and_occlusion_hold_then_lose_the_track() -> None:
     params = TrackerParams(latency=0.0, hold_time=0.2, position_noise=0.0, orientation_noise_deg=0.0)
     blocked = {"now": False}
-    tracker = Tracker(params, np.random.default_rng(0), occluded=lambda: blocked["now"])
+    tracker = Tracker(params, np.random.default_rng(0), visible=lambda: 0.4 if blocked["now"] else 1.0)
     statuses = []
     for k in range(1500):
         t = k * 0.001
-        blocked["now"] = 0.5 <= t < 1.0  # the arm hides the object for half a second
+        blocked["now"] = 0.5 <= t < 1.0  # the arm hides most of the object for half a second
         tracker.observe(t, np.eye(4))
         statuses.append(tracker.estimate(t).status)
     assert set(statuses[100:500]) == {"fresh"}
@@ -69,14 +69,32 @@ def test_dropouts_and_occlusion_hold_then_lose_the_track() -> None:
     assert lossy.counts.dropped == pytest.approx(0.5 * lossy.counts.samples, rel=0.2)
 
 
-def test_the_head_camera_sees_a_bottle_unless_something_is_in_between() -> None:
+def test_the_head_camera_sees_the_share_of_a_bottle_that_nothing_hides() -> None:
     spec = load_spec("neodavid")
-    plant = Plant(spec, Scene(bottle=GraspObject(position=(0.9, -0.4, 1.0))))
-    assert plant.sees("bottle")
-    camera = plant.frame_pose("camera")[:3, 3]
-    behind_hand = plant.frame_pose("hand")[:3, 3] + 0.6 * (plant.frame_pose("hand")[:3, 3] - camera)
+    bottle = GraspObject(position=(0.9, -0.4, 1.0))
+    points = bottle.sight_points()
+    assert points.shape == (25, 3) and np.all(np.abs(points[:, 2]) < bottle.height / 2)
+    assert np.all(np.hypot(points[:, 0], points[:, 1]) < bottle.radius)
+    away = Plant(spec, Scene(bottle=GraspObject(position=(0.9, -0.9, 1.3))))  # nothing in between
+    assert away.visible_share("bottle", points) == 1.0
+    near = Plant(spec, Scene(bottle=bottle))  # below the hand: its lowest fifth behind the index finger
+    assert near.visible_share("bottle", points) == pytest.approx(0.8)
+    camera = near.frame_pose("camera")[:3, 3]
+    behind_hand = near.frame_pose("hand")[:3, 3] + 0.6 * (near.frame_pose("hand")[:3, 3] - camera)
     hidden = Plant(spec, Scene(bottle=GraspObject(position=tuple(behind_hand))))
-    assert not hidden.sees("bottle")
+    assert 0.0 < hidden.visible_share("bottle", points) < 0.8  # the hand hides a part of it, not all
+    assert hidden.visible_share("bottle", np.zeros((1, 3))) == 0.0  # its centre among the hidden
+
+
+def test_a_sample_is_lost_only_when_less_than_min_visible_shows() -> None:
+    params = TrackerParams(latency=0.0, position_noise=0.0, orientation_noise_deg=0.0, min_visible=0.5)
+    for share, kept in ((0.49, False), (0.5, True), (1.0, True)):
+        tracker = Tracker(params, np.random.default_rng(0), visible=lambda: share)  # noqa: B023 (used at once)
+        for k in range(100):
+            tracker.observe(k * 0.001, np.eye(4))
+        assert (tracker.counts.occluded == 0) is kept, (share, tracker.counts)
+    with pytest.raises(ConfigError, match=r"tracker.min_visible: must be > 0"):
+        TrackerParams.from_dict({"min_visible": 0.0})
 
 
 def test_bad_tracker_fields_are_named() -> None:
@@ -89,7 +107,7 @@ def test_bad_tracker_fields_are_named() -> None:
 def test_a_perfect_tracker_gives_the_true_pose_at_every_tick() -> None:
     params = TrackerParams.from_dict({"perfect": True, "dropout": 0.9, "position_noise": 0.1})
     seen = []
-    tracker = Tracker(params, np.random.default_rng(0), occluded=lambda: True)
+    tracker = Tracker(params, np.random.default_rng(0), visible=lambda: 0.0)
     for k in range(5):
         pose = np.eye(4)
         pose[:3, 3] = [0.001 * k, 0.0, 0.5]
