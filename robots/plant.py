@@ -3,7 +3,11 @@ its encoders, finger torques and frame poses.
 
 One :meth:`Plant.step` applies the arm's joint-velocity reference ``q̇_{a,r}`` (Eq. (22)) to
 the integrated-velocity servos and the finger targets ``q_{f,r}`` (Eq. (32)) to the finger
-position servos, then advances the physics by one timestep. The integrated reference is
+position servos, then advances the physics by one timestep. A finger servo's reference moves
+toward its target at most at the joint's URDF velocity limit, so a step of the target (the
+tracker's 30 Hz steps reach ``q_{f,r}`` through Eq. (33)) is a ramp, as a real hand's joint
+controller makes it; a bare position servo on these light phalanges flicked them at 10-30
+times the limit and struck the object. The arm's integrated reference is
 kept within ``MAX_REFERENCE_LEAD`` of the joint (anti-windup): an arm blocked by a collision
 pushes with a bounded force instead of winding its reference up to the joint limit.
 
@@ -23,6 +27,7 @@ from fingerflow.robots import plant_kernel
 from fingerflow.robots.mujoco_model import HAND_TARGET, build_model
 from fingerflow.robots.scene import Scene
 from fingerflow.robots.spec import RobotSpec
+from fingerflow.robots.urdf import velocity_limits
 
 from fingerflow._checks import FloatArray, as_array, ready
 
@@ -66,6 +71,10 @@ class Plant:
                 for a in self.index.arm_actuators[: self._n_active]
             ]
         )
+        limits = velocity_limits(str(robot.urdf))
+        # the finger servos' references move toward their targets no faster than the URDF's
+        # velocity limits (a step of the target is a ramp, as a joint controller's would be)
+        self._finger_speed = np.array([limits.get(name, np.inf) for name in robot.finger_joints])
         self._arm_act = self.model.actuator_actadr[self.index.arm_actuators]  # the servos' activations
         self._active_actuators = np.asarray(self.index.arm_actuators[: self._n_active])
         self._locked_actuators = np.asarray(self.index.arm_actuators[self._n_active :])
@@ -122,6 +131,7 @@ class Plant:
         self.data.qpos[self.index.qpos] = q[n_arm - self._n_arm :]
         self.data.act[self._arm_act] = q[: self._n_arm]
         self.data.ctrl[self.index.finger_actuators] = q[n_arm:]
+        self._finger_target = q[n_arm:].copy()
         mujoco.mj_forward(self.model, self.data)
 
     def q(self) -> FloatArray:
@@ -163,11 +173,10 @@ class Plant:
         if not self.floating:
             raise ValueError(f"step_hand needs plant.mount: floating; robot {self.robot.name!r} is on its arm")
         twist = as_array("hand_twist", hand_twist, (6,))
-        self.data.ctrl[self.index.finger_actuators] = as_array(
-            "finger_targets", finger_targets, (len(self.robot.finger_joints),)
-        )
+        self._finger_target = as_array("finger_targets", finger_targets, (len(self.robot.finger_joints),)).copy()
         motion = pin.exp6(pin.Motion(twist * self.timestep)).homogeneous  # body twist increment
         for _ in range(steps):
+            self._ramp_fingers()
             self._hand_pose = self._hand_pose @ motion
             actual = self.frame_pose("hand")
             lead = pin.log6(np.linalg.solve(actual, self._hand_pose)).vector  # [v; ω] of the lead
@@ -192,15 +201,27 @@ class Plant:
         v = np.minimum(np.maximum(v, -self._velocity_limit), self._velocity_limit)
         ctrl[self._locked_actuators] = 0.0
         ctrl[self._active_actuators] = v
-        ctrl[self.index.finger_actuators] = f
+        self._finger_target = np.array(f, dtype=np.float64)
         if self._exact:
             self._step_exact(v, steps)
         else:
-            self.physics(steps)
+            for _ in range(steps):
+                self._ramp_fingers()
+                self.physics()
         # anti-windup: a blocked arm (a collision) must not integrate its reference away
         act = self._arm_act
         q = self.data.qpos[self._arm_qpos]
         self.data.act[act] = np.minimum(np.maximum(self.data.act[act], q - MAX_REFERENCE_LEAD), q + MAX_REFERENCE_LEAD)
+
+    def _ramp_fingers(self) -> None:
+        """One timestep of the finger servos' references toward ``_finger_target`` [rad], each
+        at most its joint's velocity limit [rad/s] times the timestep."""
+        ctrl = self.data.ctrl
+        reference = ctrl[self.index.finger_actuators]
+        step = self._finger_speed * self.timestep
+        ctrl[self.index.finger_actuators] = reference + np.minimum(
+            np.maximum(self._finger_target - reference, -step), step
+        )
 
     def physics(self, steps: int = 1) -> None:
         """``steps`` timesteps of MuJoCo under the controls as they are (``mj_step``)."""
@@ -222,6 +243,7 @@ class Plant:
             self.data.qvel[dofs] = 0.0
             self.data.qvel[dofs[: self._n_active]] = (target - q) / self.timestep
             self.data.act[self._arm_act] = self.data.qpos[self._arm_qpos]
+            self._ramp_fingers()
             self.physics()
 
     def frame_pose(self, frame: str) -> FloatArray:

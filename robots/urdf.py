@@ -1,12 +1,14 @@
 """Writing a URDF from primitives, shared by the robots' build scripts (neoDavid's
 ``build.py``, the Allegro/xArm7 ``compose.py``): number formatting, roll-pitch-yaw of a
-rotation, rotations about an axis, a cylinder's inertia, and :class:`UrdfWriter`."""
+rotation, rotations about an axis, a cylinder's inertia, and :class:`UrdfWriter`; and reading
+the joints' velocity limits back (:func:`velocity_limits`, for the plant's finger servos)."""
 
 from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -59,6 +61,18 @@ def cylinder_inertia(mass: float, radius: float, length: float) -> tuple[float, 
     """Solid cylinder about its centre, axis z: ``(I_xx, I_yy, I_zz)`` [kg m^2]."""
     side = mass * (3 * radius**2 + length**2) / 12
     return side, side, mass * radius**2 / 2
+
+
+@lru_cache(maxsize=16)
+def velocity_limits(path: str) -> dict[str, float]:
+    """Each joint's ``<limit velocity>`` [rad/s] in the URDF at ``path``, by joint name (joints
+    without one are left out)."""
+    out: dict[str, float] = {}
+    for joint in ET.parse(path).getroot().iter("joint"):
+        limit = joint.find("limit")
+        if limit is not None and limit.get("velocity") is not None:
+            out[str(joint.get("name"))] = float(limit.get("velocity", "inf"))
+    return out
 
 
 class UrdfWriter:

@@ -7,6 +7,7 @@ import pytest
 from fingerflow.robots.plant import Plant
 from fingerflow.robots.scene import GraspObject, Scene
 from fingerflow.robots.spec import RobotSpec
+from fingerflow.robots.urdf import velocity_limits
 
 
 @pytest.fixture(scope="module")
@@ -40,6 +41,27 @@ def test_the_fingers_close_within_half_a_second(plant: Plant) -> None:
     power = spec.finger_configuration("power_grasp")
     plant.step(np.zeros(len(spec.arm_active)), power, steps=round(0.5 / plant.timestep))
     assert np.max(np.abs(plant.q()[len(spec.arm_joints) :] - power)) < 0.01
+
+
+@pytest.mark.parametrize("share", [0.17, 1.0])  # a 30 Hz step of the closing ratio, and the whole closing
+def test_a_step_of_the_finger_targets_is_a_ramp_at_the_urdfs_velocity_limits(plant: Plant, share: float) -> None:
+    spec = plant.robot
+    limits = velocity_limits(str(spec.urdf))
+    speed = np.array([limits[name] for name in spec.finger_joints])
+    assert np.all(np.isfinite(speed)) and np.all(speed > 0)
+    plant.reset(spec.home())
+    cage, power = spec.finger_configuration("hand_cage"), spec.finger_configuration("power_grasp")
+    target = cage + share * (power - cage)
+    n_arm, dofs = len(spec.arm_joints), plant.index.dof[len(spec.arm_joints) :]
+    peak, reference = 0.0, cage.copy()
+    for _ in range(round(0.5 / plant.timestep)):
+        plant.step(np.zeros(len(spec.arm_active)), target)
+        now = plant.data.ctrl[plant.index.finger_actuators]
+        assert np.all(np.abs(now - reference) <= speed * plant.timestep + 1e-12)  # the reference ramps
+        reference = now.copy()
+        peak = max(peak, float(np.max(np.abs(plant.data.qvel[dofs]) / speed)))
+    assert np.max(np.abs(plant.q()[n_arm:] - target)) < 0.01  # and gets there
+    assert 0.9 < peak < 1.6, peak  # the joints move near their limit, not at 10-30 times it (no ramp: 12-29)
 
 
 def test_no_contact_no_torque_and_a_press_is_felt(neodavid: RobotSpec) -> None:
