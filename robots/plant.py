@@ -74,7 +74,8 @@ class Plant:
         limits = velocity_limits(str(robot.urdf))
         # the finger servos' references move toward their targets no faster than the URDF's
         # velocity limits (a step of the target is a ramp, as a joint controller's would be)
-        self._finger_speed = np.array([limits.get(name, np.inf) for name in robot.finger_joints])
+        speed = np.array([limits.get(name, np.inf) for name in robot.finger_joints])
+        self._finger_step = speed * self.model.opt.timestep  # [rad] a reference's largest move per timestep
         self._arm_act = self.model.actuator_actadr[self.index.arm_actuators]  # the servos' activations
         self._active_actuators = np.asarray(self.index.arm_actuators[: self._n_active])
         self._locked_actuators = np.asarray(self.index.arm_actuators[self._n_active :])
@@ -173,7 +174,7 @@ class Plant:
         if not self.floating:
             raise ValueError(f"step_hand needs plant.mount: floating; robot {self.robot.name!r} is on its arm")
         twist = as_array("hand_twist", hand_twist, (6,))
-        self._finger_target = as_array("finger_targets", finger_targets, (len(self.robot.finger_joints),)).copy()
+        self._finger_target[:] = as_array("finger_targets", finger_targets, (len(self.robot.finger_joints),))
         motion = pin.exp6(pin.Motion(twist * self.timestep)).homogeneous  # body twist increment
         for _ in range(steps):
             self._ramp_fingers()
@@ -201,7 +202,7 @@ class Plant:
         v = np.minimum(np.maximum(v, -self._velocity_limit), self._velocity_limit)
         ctrl[self._locked_actuators] = 0.0
         ctrl[self._active_actuators] = v
-        self._finger_target = np.array(f, dtype=np.float64)
+        self._finger_target[:] = f
         if self._exact:
             self._step_exact(v, steps)
         else:
@@ -216,9 +217,8 @@ class Plant:
     def _ramp_fingers(self) -> None:
         """One timestep of the finger servos' references toward ``_finger_target`` [rad], each
         at most its joint's velocity limit [rad/s] times the timestep."""
-        ctrl = self.data.ctrl
+        ctrl, step = self.data.ctrl, self._finger_step
         reference = ctrl[self.index.finger_actuators]
-        step = self._finger_speed * self.timestep
         ctrl[self.index.finger_actuators] = reference + np.minimum(
             np.maximum(self._finger_target - reference, -step), step
         )

@@ -70,8 +70,9 @@ def velocity_limits(path: str) -> dict[str, float]:
     out: dict[str, float] = {}
     for joint in ET.parse(path).getroot().iter("joint"):
         limit = joint.find("limit")
-        if limit is not None and limit.get("velocity") is not None:
-            out[str(joint.get("name"))] = float(limit.get("velocity", "inf"))
+        velocity = None if limit is None else limit.get("velocity")
+        if velocity is not None:
+            out[str(joint.get("name"))] = float(velocity)
     return out
 
 
