@@ -36,10 +36,10 @@ def rotation_vector(rotation: FloatArray) -> FloatArray:
     if np.pi - angle < 1e-6:  # sin θ ≈ 0: the axis is the column of R + I with the largest norm
         columns = r + np.eye(3)
         axis = columns[:, int(np.argmax(np.linalg.norm(columns, axis=0)))]
-        result: FloatArray = axis / np.linalg.norm(axis) * angle
-        return result
+        on_pi: FloatArray = axis / np.linalg.norm(axis) * angle
+        return on_pi
     w = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
-    result = w / (2.0 * np.sin(angle)) * angle
+    result: FloatArray = w / (2.0 * np.sin(angle)) * angle
     return result
 
 

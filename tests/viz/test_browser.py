@@ -75,7 +75,8 @@ def _screenshot(page: Any, path: Path) -> np.ndarray:
     page.screenshot(path=str(path))
     import matplotlib.image as mpimg
 
-    return (mpimg.imread(path)[..., :3] * 255).astype(int)
+    pixels: np.ndarray = (mpimg.imread(path)[..., :3] * 255).astype(int)
+    return pixels
 
 
 def _check_picture(page: Any, path: Path) -> None:
