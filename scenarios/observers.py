@@ -8,7 +8,8 @@ the pour ends) or the first failure that applies: ``dropped`` (confirmed, then l
 ``false_confirmation`` (confirmed while the object was not in the hand: the torques came from
 another contact), ``finger_collision`` (the hand touched the object before caging it,
 ``ε < CAGED``, and no grasp followed), ``knocked_away`` (the object fell over or left its
-support), ``lost_tracking`` (more than a second without a usable estimate), ``timeout``.
+support), ``lost_tracking`` (more than a second in all without a fresh measurement: the
+estimate held or lost), ``timeout``.
 """
 
 from __future__ import annotations
@@ -26,15 +27,16 @@ from fingerflow.controller import StepResult
 CAGED = 0.5  # ε above which the object counts as in the hand cage
 HELD_DISTANCE = 0.08  # [m] object centre to x* at confirmation and after the pour for a grasp
 RECORD_RATE = 100.0  # [Hz] of the saved trajectory
-LOST_TRACKING_S = 1.0  # [s] without an estimate for a lost track
+LOST_TRACKING_S = 1.0  # [s] without a fresh measurement for a lost track
 
 
 @dataclass(frozen=True)
 class Tick:
     """One control tick as the loop saw it: the time [s], the object's true pose (4×4) and
     speed [m/s], the hand's pose (4×4) as the controller knows it, the object's true and
-    seen position in ``{H}`` [m] (``seen`` False while the track is lost), the controller's
-    output (``None`` while lost), the finger torques [N m], the sequence's phase, ε, and the
+    seen position in ``{H}`` [m] (``seen`` False while the track is lost; ``fresh`` False while
+    the estimate is held or lost), the controller's output (``None`` while lost), the finger
+    torques [N m], the sequence's phase, ε, and the
     hand link touching the object with the contact point (world) while approaching."""
 
     t: float
@@ -45,6 +47,7 @@ class Tick:
     x_true: FloatArray
     x: FloatArray
     seen: bool
+    fresh: bool
     out: StepResult | None
     torques: FloatArray
     phase: Phase
@@ -94,7 +97,7 @@ class Bookkeeper:
 
     def see(self, tick: Tick, knocked_over: bool) -> None:
         self.peak_speed = max(self.peak_speed, tick.speed)
-        if not tick.seen:
+        if not tick.fresh:
             self.lost_time += self._dt
         approaching = tick.phase is Phase.APPROACH
         if approaching:

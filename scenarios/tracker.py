@@ -6,9 +6,14 @@ or when less than ``min_visible`` of the object is in the camera's view (``visib
 share of its sight points whose line of sight is clear; M3T, region- and depth-based, keeps a
 partly hidden object: a thumb across the bottle's middle does not lose it), and
 delivers each sample ``latency`` seconds after it was taken. The controller sees only
-:meth:`Tracker.estimate`: the newest delivered measurement, held while it is younger than
-``hold_time``; after that the track is *lost* (the loop stops the arm until it returns),
-as the paper's loop would. Every drop, occlusion and loss is counted.
+:meth:`Tracker.estimate`: the newest delivered measurement, *held* (``status`` held) until the
+next one arrives, as the paper's loop has it: M3T reports a pose at 30 Hz and the loop never
+stops for the tracker (the camera is fixed, so a held pose in ``{C}`` is the object's last seen
+pose in the world, and the hand keeps closing in on it). A finite ``hold_time`` makes the track
+*lost* once the newest measurement is older than that (the loop then stops the arm until it
+returns): on a dorsal start that policy deadlocks, the hand hiding the object from the head
+camera and the stopped arm never uncovering it (docs/results.md, "The loop keeps the last
+pose"). Every drop, occlusion and loss is counted.
 
 Time is the simulation's; randomness comes from the generator handed in, so a trial is
 reproducible from its seed.
@@ -33,7 +38,8 @@ class TrackerParams:
     """The tracker model. rate_hz [Hz]; latency [s]; position_noise [m] (σ per axis);
     orientation_noise_deg [deg] (σ of the angle of a random-axis rotation); dropout (share of
     samples lost); hold_time [s] (how long the last estimate is used before the track counts
-    as lost); occlusion (whether the line of sight is tested); min_visible (the least share of
+    as lost; ``None``, the default: until the next measurement, never lost once seen);
+    occlusion (whether the line of sight is tested); min_visible (the least share of
     the object in view for a sample to be taken, ours: the tracker keeps an object while at least
     half of it shows); perfect: the true pose at every
     control tick (no rate, latency, noise, dropout or occlusion: the ladder study's perfect
@@ -44,7 +50,7 @@ class TrackerParams:
     position_noise: float = 0.002
     orientation_noise_deg: float = 1.0
     dropout: float = 0.0
-    hold_time: float = 0.3
+    hold_time: float | None = None
     occlusion: bool = True
     min_visible: float = 0.5
     perfect: bool = False
@@ -54,6 +60,8 @@ class TrackerParams:
         same bad value. The defaults above are the one source (the loader leaves a field out
         to take its default)."""
         for name, (minimum, exclusive, maximum) in _BOUNDS.items():
+            if name == "hold_time" and self.hold_time is None:
+                continue
             object.__setattr__(self, name, check_number(name, getattr(self, name), minimum, exclusive, maximum))
         for name in ("occlusion", "perfect"):
             if not isinstance(getattr(self, name), bool):
@@ -166,7 +174,8 @@ class Tracker:
         else:
             taken, pose = self._latest
             age = t - taken
-            usable = age <= self.params.latency + self._period + self.params.hold_time
+            hold = self.params.hold_time
+            usable = hold is None or age <= self.params.latency + self._period + hold
         if not usable:
             self.counts.lost_ticks += 1
             if self._was_usable:

@@ -6,8 +6,9 @@ between): plant → encoders and finger torques; tracker (object pose in ``{C}``
 latency, noise, occlusion) → object pose in ``{H}`` from the *estimate* and the hand pose of
 the *measured* joints → the controller (FF, PBVS or open-loop FF) → the carrier (the QP IK
 and the grasp sequence, or the floating hand) → the kind's disturbances (its task's hook) →
-the plant. While the track is lost the arm stops and the fingers hold. A trial ends when the
-pour is over, or ``duration`` passes without a confirmed grasp.
+the plant. The tracker holds the last pose until the next sample (``tracker.hold_time`` None);
+with a finite hold the track can be lost, and while it is the arm stops and the fingers hold.
+A trial ends when the pour is over, or ``duration`` passes without a confirmed grasp.
 
 The loop is the same for every kind; what differs is the kind's task (``scenarios/task.py``).
 :func:`simulate` returns the row and the trajectory arrays; :func:`run_trial` also saves them.
@@ -111,7 +112,9 @@ class Trial:
         twist, free = (None, None) if out is None else (out.hand_twist, out.free_axis)
         phase = carrier.command(t, twist, x, self._fingers, torques, free)
         touch = plant.hand_touch(self._bottle) if phase is Phase.APPROACH else None
-        return Tick(t, truth, speed, hand, q_fingers, x_true, x, out is not None, out, torques, phase, closing, touch)
+        fresh = estimate.status == "fresh"
+        tracked = out is not None
+        return Tick(t, truth, speed, hand, q_fingers, x_true, x, tracked, fresh, out, torques, phase, closing, touch)
 
     def _control(
         self, t: float, hand: FloatArray, x: FloatArray, rotation: FloatArray, q_fingers: FloatArray, velocity: Any

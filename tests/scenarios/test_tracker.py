@@ -69,6 +69,30 @@ def test_dropouts_and_occlusion_hold_then_lose_the_track() -> None:
     assert lossy.counts.dropped == pytest.approx(0.5 * lossy.counts.samples, rel=0.2)
 
 
+def test_by_default_the_last_measurement_is_held_until_the_next_one() -> None:
+    """The paper's loop never stops for the tracker: a hidden object's last pose is held for as
+    long as it stays hidden (here 3 s), and the next sample replaces it."""
+    params = TrackerParams(latency=0.0, position_noise=0.0, orientation_noise_deg=0.0)
+    assert params.hold_time is None and TrackerParams.from_dict({"hold_time": None}).hold_time is None
+    blocked = {"now": False}
+    tracker = Tracker(params, np.random.default_rng(0), visible=lambda: 0.0 if blocked["now"] else 1.0)
+    statuses, seen = [], []
+    for k in range(4500):
+        t = k * 0.001
+        blocked["now"] = 0.5 <= t < 3.5
+        tracker.observe(t, _pose(t))  # the object moves on while hidden
+        estimate = tracker.estimate(t)
+        assert estimate.pose is not None
+        statuses.append(estimate.status)
+        seen.append(estimate.pose[0, 3])
+    assert set(statuses[600:3500]) == {"held"} and statuses[3550] == "fresh"
+    held = seen[600:3500]
+    assert max(held) == min(held) and 0.46 < held[0] <= 0.5  # the last sample before 0.5 s
+    assert tracker.counts.losses == 0 and tracker.counts.lost_ticks == 0
+    with pytest.raises(ConfigError, match=r"^tracker.hold_time: must be >= 0.0, got -1$"):
+        TrackerParams.from_dict({"hold_time": -1})
+
+
 def test_the_head_camera_sees_the_share_of_a_bottle_that_nothing_hides() -> None:
     spec = load_spec("neodavid")
     bottle = GraspObject(position=(0.9, -0.4, 1.0))
