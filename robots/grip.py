@@ -14,8 +14,10 @@ Gravity takes one of four directions in the object's frame:
 * ``across``: in the palm's plane, across the object's axis.
 
 Reported per direction: the normal force [N] of each hand link on the object once closed, the
-object's displacement in ``{H}`` [m] by the closing and by the lift and carry, and ``held``
-(within 8 cm of ``x*`` at the end, a trial's ``held``).
+finger joints that feel it (``engaged``: the fewest joints with ``|τ_ext| ≥ τ_min`` at any
+control step of the hold's last half second, the count the grasp confirmation needs ``n_c`` of
+for a second, Sec. 6), the object's displacement in ``{H}`` [m] by the closing and by the lift
+and carry, and ``held`` (within 8 cm of ``x*`` at the end, a trial's ``held``).
 """
 
 from __future__ import annotations
@@ -41,12 +43,14 @@ CARRY = (0.3, 1.0)  # 30 cm sideways at 0.3 m/s
 
 @dataclass(frozen=True)
 class GripReport:
-    """One gravity direction: the links' normal forces [N] once closed, the object's
+    """One gravity direction: the links' normal forces [N] once closed, the finger joints
+    engaged through the hold's last half second (``|τ_ext| ≥ τ_min``), the object's
     displacement in ``{H}`` [m] by the closing and by the lift and carry, and its distance
     from ``x*`` at the end [m]."""
 
     gravity: str
     forces: dict[str, float]
+    engaged: int
     closing_shift_m: float
     carry_shift_m: float
     final_distance_m: float
@@ -85,9 +89,11 @@ def grip_check(
     params: FingerFlowParams,
     gravity: str,
     power_grasp: FloatArray | None = None,
+    torque_min: float = 0.1,
 ) -> GripReport:
     """Close ``spec``'s fingers on ``bottle`` held at ``x*`` and ``ᴴR_d`` of ``params``, with
-    world gravity along ``gravity`` in the object's frame; release, lift and carry."""
+    world gravity along ``gravity`` in the object's frame; release, lift and carry.
+    ``torque_min`` [N m] is the confirmation's threshold (the paper's 0.1)."""
     floating = spec.with_plant(mount="floating")
     grasp = params.power_grasp if power_grasp is None else np.asarray(power_grasp, dtype=float)
     rotation = object_rotation(params, gravity)
@@ -109,10 +115,14 @@ def grip_check(
         out: FloatArray = h[:3, :3].T @ (plant.body_pose("bottle")[:3, 3] - h[:3, 3])
         return out
 
-    n_close = round(CLOSE_S / dt)
-    for k in range(round((CLOSE_S + HOLD_S) / dt)):
+    n_close, n_hold = round(CLOSE_S / dt), round((CLOSE_S + HOLD_S) / dt)
+    engaged = len(params.hand_cage)
+    for k in range(n_hold):
         epsilon = min(1.0, (k + 1) / n_close)
         plant.step_hand(np.zeros(6), finger_targets(epsilon, params.hand_cage, grasp), steps)
+        if k >= n_hold - round(0.5 / dt):
+            felt = np.abs(plant.finger_torques("bottle")) >= torque_min
+            engaged = min(engaged, int(np.count_nonzero(felt)))
     closed = in_hand()
     forces = _normal_forces(plant)
     plant.data.eq_active[plant.model.equality("hold").id] = 0
@@ -125,10 +135,64 @@ def grip_check(
     return GripReport(
         gravity=gravity,
         forces=forces,
+        engaged=engaged,
         closing_shift_m=float(np.linalg.norm(closed - attractor)),
         carry_shift_m=float(np.linalg.norm(end - closed)),
         final_distance_m=float(np.linalg.norm(end - attractor)),
     )
+
+
+DEPTH_STEP, DEPTH_STEPS = 0.1, 5  # [rad]: the depth rule's step and how many it tries
+
+
+@dataclass(frozen=True)
+class DepthChoice:
+    """The power grasp's depth rule on one object: for each depth ``δ`` [rad] added to the
+    metacarpal flexion of every finger but the thumb, the fewest joints engaged over the four
+    gravity directions and how many of them held; the chosen depth and its power grasp."""
+
+    depths: tuple[float, ...]
+    engaged: tuple[int, ...]
+    held: tuple[int, ...]
+    depth: float
+    power_grasp: FloatArray
+
+
+def deepened(params: FingerFlowParams, spec: RobotSpec, depth: float) -> FloatArray:
+    """``q_{f,d}`` with ``depth`` [rad] added to the metacarpal flexion (each finger's second
+    joint) of every finger but the thumb."""
+    grasp = np.array(params.power_grasp, dtype=float)
+    names = list(spec.finger_joints)
+    for finger, joints in spec.fingers.items():
+        if finger != "thumb":
+            grasp[names.index(joints[1])] += depth
+    return grasp
+
+
+def choose_power_grasp_depth(
+    spec: RobotSpec, bottle: GraspObject, params: FingerFlowParams, torque_min: float = 0.1, joints_min: int = 6
+) -> DepthChoice:
+    """The power grasp's depth rule (ours): the fingers of a power grasp close *on* the object
+    with a margin for the confirmation (Sec. 6: ``n_c`` joints with ``|τ_ext| ≥ τ_min`` for a
+    second). In closed loop the object settles 1-3 cm off ``x*`` and single contacts come and
+    go, so a grasp that engages ``n_c`` joints at ``x*`` is confirmed only by luck; the rule
+    asks for twice as many. From ``q_{f,d}``, deepen the metacarpal flexion of the fingers but
+    the thumb in steps of ``DEPTH_STEP`` to the first depth at which the fewest joints engaged
+    over the four gravity directions (:func:`grip_check`) are at least ``2 n_c`` and ``bottle``
+    is held in all four (the last tried if none is within ``DEPTH_STEPS``)."""
+    depths: list[float] = []
+    engaged: list[int] = []
+    held: list[int] = []
+    for k in range(DEPTH_STEPS + 1):
+        depth = k * DEPTH_STEP
+        grasp = deepened(params, spec, depth)
+        reports = [grip_check(spec, bottle, params, g, grasp, torque_min) for g in GRAVITY_DIRECTIONS]
+        depths.append(depth)
+        engaged.append(min(r.engaged for r in reports))
+        held.append(sum(r.held for r in reports))
+        if engaged[-1] >= 2 * joints_min and held[-1] == len(GRAVITY_DIRECTIONS):
+            break
+    return DepthChoice(tuple(depths), tuple(engaged), tuple(held), depths[-1], deepened(params, spec, depths[-1]))
 
 
 def _normal_forces(plant: Plant) -> dict[str, float]:

@@ -68,16 +68,39 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
-    from fingerflow.robots.grip import GRAVITY_DIRECTIONS, grip_check
+    from fingerflow.robots.grip import GRAVITY_DIRECTIONS, choose_power_grasp_depth, grip_check
 
     scenario = _scenario(args.scenario)
     if scenario.bottle is None:
         raise SystemExit(f"fingerflow grip: scenario {args.scenario!r} has no object")
     out: dict[str, Any] = {"robot": scenario.robot.name, "scenario": scenario.name}
+    if args.choose:
+        choice = choose_power_grasp_depth(
+            scenario.robot,
+            scenario.bottle,
+            scenario.controller.finger_flow,
+            scenario.sequence.torque_min,
+            scenario.sequence.joints_min,
+        )
+        for depth, engaged, held in zip(choice.depths, choice.engaged, choice.held, strict=True):
+            out[f"depth_{depth:.1f}"] = {"engaged_joints": engaged, "held": held}
+        out["chosen_depth_rad"] = choice.depth
+        fingers = scenario.robot.fingers
+        grasp, start = {}, 0
+        for finger, joints in fingers.items():
+            grasp[finger] = [round(float(v), 6) for v in choice.power_grasp[start : start + len(joints)]]
+            start += len(joints)
+        out["power_grasp"] = grasp
+        return out
     for gravity in GRAVITY_DIRECTIONS:
-        report = grip_check(scenario.robot, scenario.bottle, scenario.controller.finger_flow, gravity)
+        report = grip_check(
+            scenario.robot, scenario.bottle, scenario.controller.finger_flow, gravity,
+            torque_min=scenario.sequence.torque_min,
+        )  # fmt: skip
         out[gravity] = {
             "held": report.held,
+            "engaged_joints": report.engaged,
+            "confirmable": report.engaged >= scenario.sequence.joints_min,
             "closing_shift_m": report.closing_shift_m,
             "carry_shift_m": report.carry_shift_m,
             "final_distance_m": report.final_distance_m,
@@ -85,6 +108,7 @@ def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
             "total_normal_force_n": sum(report.forces.values()),
         }
     out["held"] = sum(out[g]["held"] for g in GRAVITY_DIRECTIONS)
+    out["confirmable"] = sum(out[g]["confirmable"] for g in GRAVITY_DIRECTIONS)
     return out
 
 
@@ -167,6 +191,11 @@ def register(sub: Any, bench: Any) -> None:
         params=False,
     )
     p.add_argument("scenario", help="a scenario YAML, or a shipped one by name (its robot, object, Finger Flow)")
+    p.add_argument(
+        "--choose",
+        action="store_true",
+        help="the power grasp's depth rule: deepen the fingers' metacarpal flexion until 2 n_c joints engage",
+    )
     p = add_command(
         sub, "study", "run a study of the paper (Tables 2-4): its cells on the same starts", cmd_study, params=False
     )

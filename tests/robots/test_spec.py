@@ -27,8 +27,8 @@ def test_neodavid_joint_groups_and_configurations(neodavid: RobotSpec) -> None:
     assert len(neodavid.full_joints) == 27 and len(neodavid.reduced_joints) == 25
     # Table D.9's hand cage; the power grasp fitted to this model (robots/neodavid/README.md)
     assert np.allclose(neodavid.finger_configuration("hand_cage")[:4], [-0.524, 0.524, 0, 0])
-    assert np.allclose(neodavid.finger_configuration("power_grasp")[8:12], [0, 1.0, 1.0, 0.8])
-    assert np.allclose(neodavid.finger_configuration("power_grasp")[16:], [0, 1.2, 0.8, 0.6])
+    assert np.allclose(neodavid.finger_configuration("power_grasp")[8:12], [0, 1.2, 1.0, 0.8])
+    assert np.allclose(neodavid.finger_configuration("power_grasp")[16:], [0, 1.4, 0.8, 0.6])
     home = neodavid.home()
     assert home.shape == (27,) and np.allclose(home[7:], neodavid.finger_configuration("hand_cage"))
     with pytest.raises(KeyError, match=r"'fist' is unknown"):
