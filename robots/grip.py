@@ -37,6 +37,7 @@ from fingerflow.params import FingerFlowParams
 GRAVITY_DIRECTIONS = ("axial", "out_of_palm", "into_palm", "across")
 HELD_DISTANCE = 0.08  # [m], as a trial's ``held``
 CLOSE_S, HOLD_S, SETTLE_S = 0.5, 1.0, 0.5  # closing, holding in the weld, after its release [s]
+ENGAGED_S = 0.5  # [s]: the end of the hold over which the engaged joints are counted
 LIFT = (0.1, 1.0)  # 10 cm up at 0.1 m/s [m/s, s]
 CARRY = (0.3, 1.0)  # 30 cm sideways at 0.3 m/s
 
@@ -120,7 +121,7 @@ def grip_check(
     for k in range(n_hold):
         epsilon = min(1.0, (k + 1) / n_close)
         plant.step_hand(np.zeros(6), finger_targets(epsilon, params.hand_cage, grasp), steps)
-        if k >= n_hold - round(0.5 / dt):
+        if k >= n_hold - round(ENGAGED_S / dt):
             felt = np.abs(plant.finger_torques("bottle")) >= torque_min
             engaged = min(engaged, int(np.count_nonzero(felt)))
     closed = in_hand()
@@ -162,10 +163,9 @@ def deepened(params: FingerFlowParams, spec: RobotSpec, depth: float) -> FloatAr
     """``q_{f,d}`` with ``depth`` [rad] added to the metacarpal flexion (each finger's second
     joint) of every finger but the thumb."""
     grasp = np.array(params.power_grasp, dtype=float)
-    names = list(spec.finger_joints)
-    for finger, joints in spec.fingers.items():
+    for finger in spec.fingers:
         if finger != "thumb":
-            grasp[names.index(joints[1])] += depth
+            grasp[np.flatnonzero(spec.finger_mask(finger))[1]] += depth
     return grasp
 
 

@@ -85,12 +85,9 @@ def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
         for depth, engaged, held in zip(choice.depths, choice.engaged, choice.held, strict=True):
             out[f"depth_{depth:.1f}"] = {"engaged_joints": engaged, "held": held}
         out["chosen_depth_rad"] = choice.depth
-        fingers = scenario.robot.fingers
-        grasp, start = {}, 0
-        for finger, joints in fingers.items():
-            grasp[finger] = [round(float(v), 6) for v in choice.power_grasp[start : start + len(joints)]]
-            start += len(joints)
-        out["power_grasp"] = grasp
+        robot = scenario.robot
+        by_finger = {f: choice.power_grasp[robot.finger_mask(f)] for f in robot.fingers}
+        out["power_grasp"] = {f: [round(float(v), 6) for v in q] for f, q in by_finger.items()}
         return out
     for gravity in GRAVITY_DIRECTIONS:
         report = grip_check(
