@@ -159,16 +159,6 @@ class DepthChoice:
     power_grasp: FloatArray
 
 
-def deepened(params: FingerFlowParams, spec: RobotSpec, depth: float) -> FloatArray:
-    """``q_{f,d}`` with ``depth`` [rad] added to the metacarpal flexion (each finger's second
-    joint) of every finger but the thumb."""
-    grasp = np.array(params.power_grasp, dtype=float)
-    for finger in spec.fingers:
-        if finger != "thumb":
-            grasp[np.flatnonzero(spec.finger_mask(finger))[1]] += depth
-    return grasp
-
-
 def choose_power_grasp_depth(
     spec: RobotSpec, bottle: GraspObject, params: FingerFlowParams, torque_min: float = 0.1, joints_min: int = 6
 ) -> DepthChoice:
@@ -185,14 +175,15 @@ def choose_power_grasp_depth(
     held: list[int] = []
     for k in range(DEPTH_STEPS + 1):
         depth = k * DEPTH_STEP
-        grasp = deepened(params, spec, depth)
+        grasp = spec.deepened(params.power_grasp, depth)
         reports = [grip_check(spec, bottle, params, g, grasp, torque_min) for g in GRAVITY_DIRECTIONS]
         depths.append(depth)
         engaged.append(min(r.engaged for r in reports))
         held.append(sum(r.held for r in reports))
         if engaged[-1] >= 2 * joints_min and held[-1] == len(GRAVITY_DIRECTIONS):
             break
-    return DepthChoice(tuple(depths), tuple(engaged), tuple(held), depths[-1], deepened(params, spec, depths[-1]))
+    chosen = spec.deepened(params.power_grasp, depths[-1])
+    return DepthChoice(tuple(depths), tuple(engaged), tuple(held), depths[-1], chosen)
 
 
 def _normal_forces(plant: Plant) -> dict[str, float]:

@@ -8,6 +8,7 @@ import importlib
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from fingerflow.robots.spec import (
     FINGER_CONFIGURATIONS,
     ROBOTS_DIR,
@@ -158,6 +159,7 @@ def spec_from_dict(data: Any, base: Path) -> RobotSpec:
         finger_friction=_optional(plant_f, "finger_friction"),
     )
     plant_f.done()
+    grasp_depth = _grasp_depth(f)
     f.done()
     for key, value in (("hand", hand_frame), ("camera", camera_frame), ("palm", palm_link)):
         if not isinstance(value, str) or not value:
@@ -182,4 +184,22 @@ def spec_from_dict(data: Any, base: Path) -> RobotSpec:
         finger_flow_file=base / ff_raw,
         sequence_file=base / sequence_raw,
         ik_file=None if ik_raw is None else base / ik_raw,
+        grasp_depth=grasp_depth,
     )
+
+
+def _grasp_depth(f: Fields) -> tuple[tuple[float, float], ...]:
+    """``grasp_depth: {radius: [...], depth: [...]}`` (optional): radii [m] > 0 increasing, one
+    depth [rad] each, |depth| ≤ 1."""
+    if not f.has("grasp_depth"):
+        return ()
+    g = Fields(f.raw("grasp_depth"), "robot.grasp_depth")
+    radius = g.raw("radius")
+    radii = g.vector("radius", None)
+    depths = g.vector("depth", radii.size if isinstance(radius, list) else None)
+    g.done()
+    if radii.size == 0 or np.any(radii <= 0.0) or np.any(np.diff(radii) <= 0.0):
+        raise ConfigError(f"robot.grasp_depth.radius: must be radii > 0 in increasing order, got {radii.tolist()}")
+    if np.any(np.abs(depths) > 1.0):
+        raise ConfigError(f"robot.grasp_depth.depth: each must lie in [-1, 1] rad, got {depths.tolist()}")
+    return tuple((float(r), float(d)) for r, d in zip(radii, depths, strict=True))

@@ -161,10 +161,13 @@ def build_model(robot: RobotSpec, scene: Scene | None = None) -> tuple[mujoco.Mj
     excluded = _geom_neighbours(spec)
     for a, b in excluded:
         spec.add_exclude(bodyname1=a, bodyname2=b)
-    # Pairs in contact at home (cage and power grasp): modelling overlaps, not collisions.
+    # Pairs in contact at home (cage and power grasp, for every object radius the robot's
+    # grasp_depth names): modelling overlaps, not collisions.
     probe = spec.compile()
     qpos_sets = []
-    for fingers in (robot.finger_configuration("hand_cage"), robot.finger_configuration("power_grasp")):
+    power = robot.finger_configuration("power_grasp")
+    grasps = [robot.finger_configuration("hand_cage"), power, *(robot.deepened(power, d) for _, d in robot.grasp_depth)]
+    for fingers in grasps:
         q = robot.home()
         q[len(robot.arm_joints) :] = fingers
         qpos = probe.qpos0.copy()

@@ -108,6 +108,10 @@ class RobotSpec:
         sequence_file: the robot's grasp-sequence file (``sequence.yaml``: the pouring and
             placing postures of its active arm joints, how many finger joints confirm a grasp).
         ik_file: the robot's IK file over ``controllers/ik.yaml`` (``ik.yaml``), or ``None``.
+        grasp_depth: ``(r_o, δ)`` pairs [m, rad], ``r_o`` increasing: how much deeper than
+            ``finger_flow.power_grasp`` the power grasp closes on an object of radius ``r_o``
+            (:meth:`power_grasp_for`; chosen by the depth rule, ``robots/grip.py``); empty: the
+            power grasp is the same for every object.
     """
 
     name: str
@@ -130,6 +134,7 @@ class RobotSpec:
     unlocked: tuple[str, ...] = ()
     sequence_file: Path = ROBOTS_DIR
     ik_file: Path | None = None
+    grasp_depth: tuple[tuple[float, float], ...] = ()
 
     def with_unlocked(self, names: tuple[str, ...] | list[str]) -> RobotSpec:
         """This robot with some locked arm joints made active (appended to ``arm_active`` in
@@ -196,6 +201,28 @@ class RobotSpec:
         if name == "power_grasp":
             return self.finger_flow.power_grasp.copy()
         raise KeyError(f"finger configuration {name!r} is unknown; known: {', '.join(FINGER_CONFIGURATIONS)}")
+
+    def deepened(self, grasp: FloatArray, depth: float) -> FloatArray:
+        """``grasp`` with ``depth`` [rad] added to the metacarpal flexion (each finger's second
+        joint) of every finger but the thumb: how the power grasp closes deeper."""
+        out = np.array(grasp, dtype=float)
+        for finger in self.fingers:
+            if finger != "thumb":
+                out[np.flatnonzero(self.finger_mask(finger))[1]] += depth
+        return out
+
+    def grasp_depth_for(self, radius: float) -> float:
+        """``δ(r_o)`` [rad]: ``grasp_depth`` interpolated linearly in the radius [m], held at
+        its first and last entries beyond them (0 without a table)."""
+        if not self.grasp_depth:
+            return 0.0
+        radii, depths = zip(*self.grasp_depth, strict=True)
+        return float(np.interp(radius, radii, depths))
+
+    def power_grasp_for(self, radius: float) -> FloatArray:
+        """``q_{f,d}`` for an object of radius ``radius`` [m]: ``finger_flow.power_grasp``
+        deepened by :meth:`grasp_depth_for`."""
+        return self.deepened(self.finger_flow.power_grasp, self.grasp_depth_for(radius))
 
     def home(self) -> FloatArray:
         """The full configuration at home: active arm, locked arm, fingers [rad]."""

@@ -67,25 +67,39 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
     return summary
 
 
+def _with_radius(name: str, scenario: Any, radius: float) -> Any:
+    """``scenario`` with its object's radius set to ``radius`` [m] and ``x*3`` lifted to it if
+    lower (Table 3's convention: the bottle rests on the palm at ``x*``)."""
+    from fingerflow.scenarios.spec import SHIPPED, scenario_from_dict
+
+    from fingerflow._yaml import deep_merge, load_mapping
+
+    path = Path(name) if Path(name).exists() else SHIPPED[name]
+    height = max(scenario.controller.finger_flow.flow.attractor_height, radius)
+    over = {"object": {"radius": radius}, "controller": {"finger_flow": {"attractor": [0.0, 0.0, height]}}}
+    return scenario_from_dict(deep_merge(load_mapping(path), over), path.parent, path.stem)
+
+
 def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
     from fingerflow.robots.grip import GRAVITY_DIRECTIONS, choose_power_grasp_depth, grip_check
 
     scenario = _scenario(args.scenario)
     if scenario.bottle is None:
         raise SystemExit(f"fingerflow grip: scenario {args.scenario!r} has no object")
-    out: dict[str, Any] = {"robot": scenario.robot.name, "scenario": scenario.name}
+    if args.radius is not None:
+        scenario = _with_radius(args.scenario, scenario, args.radius)
+    robot = scenario.robot
+    out: dict[str, Any] = {"robot": robot.name, "scenario": scenario.name, "object_radius_m": scenario.bottle.radius}
     if args.choose:
+        # the rule deepens the robot's own power grasp, not the one already deepened for r_o
+        base = scenario.controller.finger_flow.with_changes(power_grasp=robot.finger_flow.power_grasp)
         choice = choose_power_grasp_depth(
-            scenario.robot,
-            scenario.bottle,
-            scenario.controller.finger_flow,
-            scenario.sequence.torque_min,
-            scenario.sequence.joints_min,
+            robot, scenario.bottle, base, scenario.sequence.torque_min, scenario.sequence.joints_min
         )
         for depth, engaged, held in zip(choice.depths, choice.engaged, choice.held, strict=True):
             out[f"depth_{depth:.1f}"] = {"engaged_joints": engaged, "held": held}
         out["chosen_depth_rad"] = choice.depth
-        robot = scenario.robot
+        out["robot_depth_rad"] = robot.grasp_depth_for(scenario.bottle.radius)  # robot.yaml's grasp_depth
         by_finger = {f: choice.power_grasp[robot.finger_mask(f)] for f in robot.fingers}
         out["power_grasp"] = {f: [round(float(v), 6) for v in q] for f, q in by_finger.items()}
         return out
@@ -192,6 +206,12 @@ def register(sub: Any, bench: Any) -> None:
         "--choose",
         action="store_true",
         help="the power grasp's depth rule: deepen the fingers' metacarpal flexion until 2 n_c joints engage",
+    )
+    p.add_argument(
+        "--radius",
+        type=cli.positive,
+        default=None,
+        help="the object with this radius [m] (x* lifted to it if lower, as in Table 3)",
     )
     p = add_command(
         sub, "study", "run a study of the paper (Tables 2-4): its cells on the same starts", cmd_study, params=False

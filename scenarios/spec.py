@@ -213,7 +213,8 @@ def _controller(c: Fields, robot: RobotSpec, bottle: GraspObject) -> ControllerS
     """The ``controller`` mapping: its kind, rate (dividing the plant's), IK and Finger Flow
     (over the robot's own file, itself over the paper's values; ``r_o`` is the object's radius
     and ``L`` its axis' half-length as a capsule, Assumption 1: the tracker knows the object,
-    unless the file says otherwise)."""
+    unless the file says otherwise; ``q_{f,d}`` is the robot's power grasp for ``r_o``,
+    :meth:`RobotSpec.power_grasp_for`, unless the file gives one)."""
     ik = IKParams.for_robot(robot, _mapping(c, "ik"), "controller.ik")  # over the robot's and controllers/ik.yaml
     given = _mapping(c, "finger_flow")
     radius = given.get("object_radius", bottle.radius)
@@ -223,6 +224,8 @@ def _controller(c: Fields, robot: RobotSpec, bottle: GraspObject) -> ControllerS
         finger_flow = robot.finger_flow_with(overrides)
     except ConfigError as error:
         raise ConfigError(f"controller.finger_flow.{error}") from error
+    if "power_grasp" not in given:  # the robot's power grasp for the object the controller knows
+        finger_flow = finger_flow.with_changes(power_grasp=robot.power_grasp_for(finger_flow.object_radius))
     controller = ControllerSpec(
         kind=c.text("kind", CONTROLLERS, "ff"),
         rate_hz=c.number("rate_hz", CONTROL_RATE_HZ, minimum=1.0, maximum=10000.0),

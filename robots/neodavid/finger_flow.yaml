@@ -4,17 +4,15 @@
 hull: hull.yaml
 # Table D.9's q_{f,d} leaves this model's fingers 14-22 mm off a 5 cm bottle at x*, and the
 # object is held 2.4 cm off the hand axis, so Finger Flow drags a grasped object at |A e| =
-# 0.1 m/s. Fitted in the plant so a 6 cm cylinder is squeezed on the axis (0.0 / -0.001 m),
-# then deepened by the power grasp's depth rule on the paper's 5 cm bottle (0.12.0; `fingerflow
-# grip tabletop --choose` from the fitted grasp): the four fingers flex 0.2 rad more at the
-# metacarpal joint, the first depth at which twice the confirmation's n_c joints feel the bottle
-# in all four gravity directions (6, 10, 12 joints at 0, 0.1, 0.2 rad; robots/neodavid/README.md):
+# 0.1 m/s. Fitted in the plant so a 6 cm cylinder is squeezed on the axis (0.0 / -0.001 m).
+# A scenario's power grasp is this one closed deeper by the object's radius (robot.yaml,
+# grasp_depth: the power grasp's depth rule per object, 0.13.0):
 power_grasp:
   thumb:  [0.45, 1.2, 1.0, 0.8]
-  index:  [0.0, 1.2, 1.0, 0.8]
-  middle: [0.0, 1.2, 1.0, 0.8]
-  ring:   [0.0, 1.2, 1.0, 0.8]
-  little: [0.0, 1.4, 0.8, 0.6]
+  index:  [0.0, 1.0, 1.0, 0.8]
+  middle: [0.0, 1.0, 1.0, 0.8]
+  ring:   [0.0, 1.0, 1.0, 0.8]
+  little: [0.0, 1.2, 0.8, 0.6]
 # The grasp pose's rule and the closing rule, applied to this hand (docs/results.md, "The
 # floating hand's rules"; the paper's values stay selectable: fingerflow/data/finger_flow.yaml
 # is Table D.9, `--params` its default). Each is chosen by its rule, not fitted to trials:

@@ -9,7 +9,6 @@ import pytest
 from fingerflow.robots.grip import (
     GRAVITY_DIRECTIONS,
     choose_power_grasp_depth,
-    deepened,
     grip_check,
     object_rotation,
 )
@@ -57,19 +56,31 @@ def _ketchup() -> GraspObject:
     return bottle
 
 
-def test_deepening_flexes_only_the_metacarpal_joints_of_the_fingers_but_the_thumb(neodavid: RobotSpec) -> None:
-    params = neodavid.finger_flow
-    change = (deepened(params, neodavid, 0.3) - params.power_grasp).reshape(5, 4)
-    assert next(iter(neodavid.fingers)) == "thumb" and np.all(change[0] == 0.0)
-    assert np.allclose(change[1:, 1], 0.3) and np.all(change[1:, [0, 2, 3]] == 0.0)
+@pytest.mark.parametrize("radius", [0.03, 0.035])
+def test_the_robots_grasp_depth_is_the_depth_rules_choice_on_the_roly_poly(neodavid: RobotSpec, radius: float) -> None:
+    """robot.yaml's ``grasp_depth`` at the roly-poly's radii (the scenario's 6 cm, Table 3's
+    7 cm): from the grasp fitted on the 6 cm cylinder, the rule deepens to the first depth at
+    which twice the confirmation's n_c = 6 joints feel the roly-poly of that radius (at
+    ``x*3 = max(3 cm, r)``, as ``fingerflow grip roly_poly --choose --radius``) in every
+    gravity direction, and it is held in all four."""
+    scenario = load_scenario(SHIPPED["roly_poly"])
+    assert scenario.bottle is not None
+    bottle = replace(scenario.bottle, radius=radius)
+    params = scenario.controller.finger_flow
+    flow = replace(params.flow, attractor_height=max(params.flow.attractor_height, radius))
+    base = params.with_changes(flow=flow, power_grasp=neodavid.finger_flow.power_grasp)
+    choice = choose_power_grasp_depth(neodavid, bottle, base, torque_min=0.1, joints_min=6)
+    assert choice.depth == pytest.approx(neodavid.grasp_depth_for(radius)), choice
+    assert np.allclose(choice.power_grasp, neodavid.power_grasp_for(radius)) and choice.held[-1] == 4, choice
+    assert choice.engaged[-1] >= 12 and all(e < 12 for e in choice.engaged[:-1]), choice
 
 
-def test_the_shipped_power_grasp_is_the_depth_rules_choice_on_the_5_cm_bottle(neodavid: RobotSpec) -> None:
-    """From the grasp fitted on the 6 cm cylinder (the shipped one 0.2 rad shallower), the rule
-    deepens to the first depth at which twice the confirmation's n_c = 6 joints feel the 5 cm
-    bottle in every gravity direction: the shipped grasp. The fitted grasp engaged 6 exactly."""
-    params = neodavid.finger_flow
-    fitted = params.with_changes(power_grasp=deepened(params, neodavid, -0.2))
+def test_the_robots_grasp_depth_at_2_5_cm_is_the_depth_rules_choice_on_the_5_cm_bottle(neodavid: RobotSpec) -> None:
+    """robot.yaml's ``grasp_depth`` at 2.5 cm is the rule's pick on the experiments' bottle (5 cm,
+    30 cm, 500 g, x* 3 cm); the fitted grasp engages exactly n_c = 6 of its joints."""
+    fitted = neodavid.finger_flow
     choice = choose_power_grasp_depth(neodavid, _ketchup(), fitted, torque_min=0.1, joints_min=6)
-    assert choice.depth == pytest.approx(0.2) and np.allclose(choice.power_grasp, params.power_grasp), choice
+    assert choice.depth == pytest.approx(neodavid.grasp_depth_for(0.025)) == pytest.approx(0.2), choice
     assert choice.engaged[0] <= 6 and choice.engaged[1] < 12 <= choice.engaged[2] and choice.held[2] == 4, choice
+    scenario = load_scenario(SHIPPED["tabletop"])  # and the scenario runs with that grasp
+    assert np.allclose(scenario.controller.finger_flow.power_grasp, choice.power_grasp)

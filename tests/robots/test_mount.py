@@ -80,14 +80,15 @@ def test_a_floating_hand_lifts_a_bottle_in_a_side_grasp_without_slip(neodavid: R
     """Regression: within a timestep the solver moved the light palm like any free body, so a
     bottle held by friction pulled it down and slid out (4 cm in a 10 cm lift). An upright
     roly-poly at x* with the paper's R_d (the palm vertical), the fingers closed to the power
-    grasp, lifted 10 cm and carried 30 cm, stays within 2 cm of where it was closed (the bug
-    slid it 4 cm in the lift alone). Measured: 1.7 cm with 0.12.0's deeper power grasp, which
-    squeezes the 6 cm bottle 8 mm out of the palm as it settles; under 1 cm with 0.11.0's."""
+    grasp for its radius, lifted 10 cm and carried 30 cm, stays within 2 cm of where it was
+    closed (the bug slid it 4 cm in the lift alone). Measured: 0.7 cm with the grasp for 6 cm
+    (0.13.0); 1.7 cm with 0.12.0's one grasp for every object (0.1 rad deeper), which squeezed
+    the bottle 8 mm out of the palm as it settled."""
     spec = neodavid.with_plant(mount="floating")
-    ff = spec.finger_flow
     bottle = GraspObject(
         position=(0.4, -0.2, 1.0001), radius=0.03, height=0.2, mass=0.4, com_offset=-0.085, round_base=True
     )
+    ff = spec.finger_flow.with_changes(power_grasp=spec.power_grasp_for(bottle.radius))
     plant = Plant(spec, Scene(table=Table(position=(0.4, -0.2), height=0.9, radius=0.4), bottle=bottle))
     rotation = ff.desired_rotation.T  # the upright bottle at ᴴR_d in {H}
     hand = np.eye(4)

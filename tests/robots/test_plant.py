@@ -99,7 +99,7 @@ def _hold_in_power_grasp(spec: RobotSpec, seconds: float) -> tuple[float, float]
     plant.model.body_gravcomp[body] = 1.0
     plant.model.dof_damping[dof : dof + 6] = 2.0
     zero = np.zeros(len(spec.arm_active))
-    cage, power = spec.finger_configuration("hand_cage"), spec.finger_configuration("power_grasp")
+    cage, power = spec.finger_configuration("hand_cage"), spec.power_grasp_for(bottle.radius)
     for k in range(1, 11):
         plant.step(zero, cage + (power - cage) * k / 10, steps=50)
     plant.step(zero, power, steps=500)

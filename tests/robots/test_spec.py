@@ -27,8 +27,8 @@ def test_neodavid_joint_groups_and_configurations(neodavid: RobotSpec) -> None:
     assert len(neodavid.full_joints) == 27 and len(neodavid.reduced_joints) == 25
     # Table D.9's hand cage; the power grasp fitted to this model (robots/neodavid/README.md)
     assert np.allclose(neodavid.finger_configuration("hand_cage")[:4], [-0.524, 0.524, 0, 0])
-    assert np.allclose(neodavid.finger_configuration("power_grasp")[8:12], [0, 1.2, 1.0, 0.8])
-    assert np.allclose(neodavid.finger_configuration("power_grasp")[16:], [0, 1.4, 0.8, 0.6])
+    assert np.allclose(neodavid.finger_configuration("power_grasp")[8:12], [0, 1.0, 1.0, 0.8])
+    assert np.allclose(neodavid.finger_configuration("power_grasp")[16:], [0, 1.2, 0.8, 0.6])
     home = neodavid.home()
     assert home.shape == (27,) and np.allclose(home[7:], neodavid.finger_configuration("hand_cage"))
     with pytest.raises(KeyError, match=r"'fist' is unknown"):
@@ -79,6 +79,26 @@ def test_bad_fields_are_named(tmp_path: Path) -> None:
     frames = dict(spec["frames"], body="base")
     with pytest.raises(ConfigError, match=r"robot.frames.body: must be a non-empty list of names, got 'base'"):
         load_spec(_robot_yaml(tmp_path, frames=frames))
+    for table, message in (
+        ({"radius": [0.03, 0.025], "depth": [0.1, 0.2]}, r"radius: must be radii > 0 in increasing order"),
+        ({"radius": [0.03], "depth": [0.1, 0.2]}, r"robot.grasp_depth.depth: must have 1 entries"),
+        ({"radius": [0.03], "depth": [1.5]}, r"depth: each must lie in \[-1, 1\] rad, got \[1.5\]"),
+        ({"radius": [0.03], "depth": [0.1], "by": "size"}, r"robot.grasp_depth.by: unknown field"),
+    ):
+        with pytest.raises(ConfigError, match=message):
+            load_spec(_robot_yaml(tmp_path, grasp_depth=table))
+
+
+def test_the_power_grasp_closes_deeper_on_a_thinner_object(neodavid: RobotSpec) -> None:
+    """``grasp_depth`` (robot.yaml): the rule's depth at each radius, linear in between, held
+    beyond the ends; only the four fingers' metacarpal joints move."""
+    base = neodavid.finger_flow.power_grasp
+    for radius, depth in ((0.025, 0.2), (0.0275, 0.15), (0.03, 0.1), (0.035, 0.0), (0.01, 0.2), (0.05, 0.0)):
+        assert neodavid.grasp_depth_for(radius) == pytest.approx(depth)
+        change = (neodavid.power_grasp_for(radius) - base).reshape(5, 4)
+        assert np.all(change[0] == 0.0) and np.allclose(change[1:, 1], depth) and np.all(change[1:, [0, 2, 3]] == 0.0)
+    allegro = load_spec("allegro_xarm7")  # no table: one power grasp for every object
+    assert allegro.grasp_depth == () and np.array_equal(allegro.power_grasp_for(0.02), allegro.finger_flow.power_grasp)
 
 
 def test_the_body_the_arm_keeps_clear_of_is_read(tmp_path: Path) -> None:

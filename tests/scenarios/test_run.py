@@ -141,11 +141,13 @@ def test_grip_command_reports_every_gravity_direction(capsys: pytest.CaptureFixt
 
 
 def test_grip_choose_reports_the_depth_rule_and_its_power_grasp(capsys: pytest.CaptureFixture[str]) -> None:
-    """On the 6 cm roly-poly the shipped grasp already engages twice n_c: depth 0, the grasp itself."""
-    assert main(["grip", "roly_poly", "--choose", "--json"]) == 0
+    """On a 7 cm roly-poly the robot's own grasp already engages twice n_c: depth 0, as the
+    robot's grasp_depth table says for that radius."""
+    assert main(["grip", "roly_poly", "--choose", "--radius", "0.035", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
-    assert figures["chosen_depth_rad"] == 0.0 and figures["depth_0.0"]["engaged_joints"] >= 12
-    assert figures["power_grasp"]["index"] == [0.0, 1.2, 1.0, 0.8] and next(iter(figures["power_grasp"])) == "thumb"
+    assert figures["object_radius_m"] == 0.035 and figures["depth_0.0"]["engaged_joints"] >= 12
+    assert figures["chosen_depth_rad"] == figures["robot_depth_rad"] == 0.0
+    assert figures["power_grasp"]["index"] == [0.0, 1.0, 1.0, 0.8] and next(iter(figures["power_grasp"])) == "thumb"
 
 
 def test_a_folder_holding_another_run_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
