@@ -100,7 +100,8 @@ class ArmCarrier:
         q_active = self._q[: self._n_active]
         lift = self.sequence.params.lift_speed
         if lift > 0.0 and self.sequence.phase is Phase.POUR:  # q̇_{a,r} of Eq. (D.1) lifts (lift_speed)
-            twist, free_axis = np.r_[self._hand[:3, :3].T @ np.array([0.0, 0.0, lift]), 0.0, 0.0, 0.0], None
+            up = self._hand[2, :3] * lift  # Rᵀ (0, 0, lift): the world's up in {H}
+            twist, free_axis = np.concatenate((up, np.zeros(3))), None
         velocity = (
             np.zeros(self._n_active) if twist is None else self.ik.solve(q_active, twist, point, free_axis).velocity
         )
