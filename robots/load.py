@@ -8,7 +8,6 @@ import importlib
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from fingerflow.robots.spec import (
     FINGER_CONFIGURATIONS,
     ROBOTS_DIR,
@@ -189,17 +188,12 @@ def spec_from_dict(data: Any, base: Path) -> RobotSpec:
 
 
 def _grasp_depth(f: Fields) -> tuple[tuple[float, float], ...]:
-    """``grasp_depth: {radius: [...], depth: [...]}`` (optional): radii [m] > 0 increasing, one
-    depth [rad] each, |depth| ≤ 1."""
+    """``grasp_depth: {radius: [...], depth: [...]}`` (optional) as ``(r_o, δ)`` pairs, one
+    depth per radius (the values are checked by :class:`RobotSpec`)."""
     if not f.has("grasp_depth"):
         return ()
     g = Fields(f.raw("grasp_depth"), "robot.grasp_depth")
-    radius = g.raw("radius")
     radii = g.vector("radius", None)
-    depths = g.vector("depth", radii.size if isinstance(radius, list) else None)
+    depths = g.vector("depth", radii.size)
     g.done()
-    if radii.size == 0 or np.any(radii <= 0.0) or np.any(np.diff(radii) <= 0.0):
-        raise ConfigError(f"robot.grasp_depth.radius: must be radii > 0 in increasing order, got {radii.tolist()}")
-    if np.any(np.abs(depths) > 1.0):
-        raise ConfigError(f"robot.grasp_depth.depth: each must lie in [-1, 1] rad, got {depths.tolist()}")
     return tuple((float(r), float(d)) for r, d in zip(radii, depths, strict=True))

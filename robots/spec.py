@@ -136,6 +136,14 @@ class RobotSpec:
     ik_file: Path | None = None
     grasp_depth: tuple[tuple[float, float], ...] = ()
 
+    def __post_init__(self) -> None:
+        radii = np.array([r for r, _ in self.grasp_depth], dtype=float)
+        depths = np.array([d for _, d in self.grasp_depth], dtype=float)
+        if self.grasp_depth and (np.any(radii <= 0.0) or np.any(np.diff(radii) <= 0.0)):
+            raise ConfigError(f"robot.grasp_depth.radius: must be radii > 0 in increasing order, got {radii.tolist()}")
+        if np.any(~np.isfinite(depths)) or np.any(np.abs(depths) > 1.0):
+            raise ConfigError(f"robot.grasp_depth.depth: each must lie in [-1, 1] rad, got {depths.tolist()}")
+
     def with_unlocked(self, names: tuple[str, ...] | list[str]) -> RobotSpec:
         """This robot with some locked arm joints made active (appended to ``arm_active`` in
         the order of ``arm_locked``, starting at their locked values): neoDavid's wrist is

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -97,6 +98,8 @@ def test_the_power_grasp_closes_deeper_on_a_thinner_object(neodavid: RobotSpec) 
         assert neodavid.grasp_depth_for(radius) == pytest.approx(depth)
         change = (neodavid.power_grasp_for(radius) - base).reshape(5, 4)
         assert np.all(change[0] == 0.0) and np.allclose(change[1:, 1], depth) and np.all(change[1:, [0, 2, 3]] == 0.0)
+    with pytest.raises(ConfigError, match=r"robot.grasp_depth.radius: must be radii > 0 in increasing order"):
+        replace(neodavid, grasp_depth=((0.03, 0.1), (0.02, 0.2)))  # the type checks, however it is built
     allegro = load_spec("allegro_xarm7")  # no table: one power grasp for every object
     assert allegro.grasp_depth == () and np.array_equal(allegro.power_grasp_for(0.02), allegro.finger_flow.power_grasp)
 
