@@ -150,13 +150,18 @@ DEPTH_STEP, DEPTH_STEPS = 0.1, 5  # [rad]: the depth rule's step and how many it
 class DepthChoice:
     """The power grasp's depth rule on one object: for each depth ``δ`` [rad] added to the
     metacarpal flexion of every finger but the thumb, the fewest joints engaged over the four
-    gravity directions and how many of them held; the chosen depth and its power grasp."""
+    gravity directions and how many of them held (the rule stops at the chosen depth, the last
+    tried) and the chosen power grasp."""
 
     depths: tuple[float, ...]
     engaged: tuple[int, ...]
     held: tuple[int, ...]
-    depth: float
     power_grasp: FloatArray
+
+    @property
+    def depth(self) -> float:
+        """The chosen depth [rad]."""
+        return self.depths[-1]
 
 
 def choose_power_grasp_depth(
@@ -182,8 +187,7 @@ def choose_power_grasp_depth(
         held.append(sum(r.held for r in reports))
         if engaged[-1] >= 2 * joints_min and held[-1] == len(GRAVITY_DIRECTIONS):
             break
-    chosen = spec.deepened(params.power_grasp, depths[-1])
-    return DepthChoice(tuple(depths), tuple(engaged), tuple(held), depths[-1], chosen)
+    return DepthChoice(tuple(depths), tuple(engaged), tuple(held), spec.deepened(params.power_grasp, depths[-1]))
 
 
 def _normal_forces(plant: Plant) -> dict[str, float]:

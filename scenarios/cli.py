@@ -16,16 +16,23 @@ STUDY_NAMES = tuple(sorted(p.stem for p in (Path(__file__).resolve().parent / "s
 SCENARIO_NAMES = tuple(sorted(p.stem for p in Path(__file__).resolve().parent.glob("*.yaml")))  # one per kind
 
 
-def _scenario(name: str) -> Any:
-    """A scenario from a YAML path, or a shipped one by name."""
-    from fingerflow.scenarios.spec import SHIPPED, load_scenario
+def _scenario_path(name: str) -> Path:
+    """A scenario's YAML: the path itself, or a shipped scenario's by name."""
+    from fingerflow.scenarios.spec import SHIPPED
 
     path = Path(name)
     if not path.exists() and name in SHIPPED:
-        path = SHIPPED[name]
-    elif not path.exists():
+        return SHIPPED[name]
+    if not path.exists():
         raise ValueError(f"scenario {name!r}: no such file, nor a shipped scenario (shipped: {', '.join(SHIPPED)})")
-    return load_scenario(path)
+    return path
+
+
+def _scenario(name: str) -> Any:
+    """A scenario from a YAML path, or a shipped one by name."""
+    from fingerflow.scenarios.spec import load_scenario
+
+    return load_scenario(_scenario_path(name))
 
 
 def cmd_bench_loop(args: argparse.Namespace) -> dict[str, Any]:
@@ -70,11 +77,11 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
 def _with_radius(name: str, scenario: Any, radius: float) -> Any:
     """``scenario`` with its object's radius set to ``radius`` [m] and ``x*3`` lifted to it if
     lower (Table 3's convention: the bottle rests on the palm at ``x*``)."""
-    from fingerflow.scenarios.spec import SHIPPED, scenario_from_dict
+    from fingerflow.scenarios.spec import scenario_from_dict
 
     from fingerflow._yaml import deep_merge, load_mapping
 
-    path = Path(name) if Path(name).exists() else SHIPPED[name]
+    path = _scenario_path(name)
     height = max(scenario.controller.finger_flow.flow.attractor_height, radius)
     over = {"object": {"radius": radius}, "controller": {"finger_flow": {"attractor": [0.0, 0.0, height]}}}
     return scenario_from_dict(deep_merge(load_mapping(path), over), path.parent, path.stem)
@@ -105,7 +112,7 @@ def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
         return out
     for gravity in GRAVITY_DIRECTIONS:
         report = grip_check(
-            scenario.robot, scenario.bottle, scenario.controller.finger_flow, gravity,
+            robot, scenario.bottle, scenario.controller.finger_flow, gravity,
             torque_min=scenario.sequence.torque_min,
         )  # fmt: skip
         out[gravity] = {

@@ -26,4 +26,4 @@ def test_the_embedding_loop_grasps_without_mujoco() -> None:
     # 0.90 with 0.12.0's deeper one): a grasp that grips by pressing closes into the object's
     # place, so the closed hull stops the object short of x*
     assert np.linalg.norm(np.asarray(x) - ff.attractor) < 1e-2  # type: ignore[attr-defined]
-    assert out.closing > 0.85  # type: ignore[attr-defined]
+    assert out.closing > 0.9  # type: ignore[attr-defined]

@@ -80,10 +80,10 @@ def test_a_floating_hand_lifts_a_bottle_in_a_side_grasp_without_slip(neodavid: R
     """Regression: within a timestep the solver moved the light palm like any free body, so a
     bottle held by friction pulled it down and slid out (4 cm in a 10 cm lift). An upright
     roly-poly at x* with the paper's R_d (the palm vertical), the fingers closed to the power
-    grasp for its radius, lifted 10 cm and carried 30 cm, stays within 2 cm of where it was
+    grasp for its radius, lifted 10 cm and carried 30 cm, stays within 1 cm of where it was
     closed (the bug slid it 4 cm in the lift alone). Measured: 0.7 cm with the grasp for 6 cm
-    (0.13.0); 1.7 cm with 0.12.0's one grasp for every object (0.1 rad deeper), which squeezed
-    the bottle 8 mm out of the palm as it settled."""
+    (0.13.0); 1.7 cm with 0.12.0's one grasp for every object (0.1 rad deeper, bound 2 cm then),
+    which squeezed the bottle 8 mm out of the palm as it settled."""
     spec = neodavid.with_plant(mount="floating")
     bottle = GraspObject(
         position=(0.4, -0.2, 1.0001), radius=0.03, height=0.2, mass=0.4, com_offset=-0.085, round_base=True
@@ -110,7 +110,7 @@ def test_a_floating_hand_lifts_a_bottle_in_a_side_grasp_without_slip(neodavid: R
     for world in ([0.0, 0.0, 0.1], [-0.3, 0.0, 0.0]):  # up 10 cm, then 30 cm sideways
         v = rotation.T @ np.array(world)
         plant.step_hand(np.r_[v, 0.0, 0.0, 0.0], ff.power_grasp, steps=1000)
-    assert np.linalg.norm(in_hand() - closed) < 0.02, (closed, in_hand())
+    assert np.linalg.norm(in_hand() - closed) < 0.01, (closed, in_hand())
 
 
 def test_an_exact_arm_follows_its_velocity_within_the_limits(spec: RobotSpec) -> None:
