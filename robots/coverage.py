@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import coal
 import numpy as np
 from fingerflow.robots.pinocchio_model import PinocchioRobot
+from fingerflow.robots.spec import RobotSpec
 
 from fingerflow._checks import FloatArray
 from fingerflow.hull import HandHull
@@ -235,3 +236,12 @@ def coverage(
         filled |= prim.signed_distance(in_hull) <= 0.0
     void = float(1.0 - filled.mean()) if len(in_hull) else 1.0
     return Coverage(coverage=float(inside.mean()), void=void, points=len(pts), worst_outside_m=worst)
+
+
+def power_grasp_coverage(spec: RobotSpec, fingers: FloatArray, seed: int = 0, surface_samples: int = 6000) -> float:
+    """The share of the hand's surface inside ``spec``'s hull with the fingers at ``fingers``
+    (the arm at home): the paper's rule that the hull covers the fingers, at a closed grasp."""
+    q = spec.home()
+    q[len(spec.arm_joints) :] = fingers
+    rng = np.random.default_rng(seed)
+    return coverage(PinocchioRobot(spec), q, rng, surface_samples, volume_samples=1000).coverage

@@ -144,6 +144,7 @@ def grip_check(
 
 
 DEPTH_STEP, DEPTH_STEPS = 0.1, 5  # [rad]: the depth rule's step and how many it tries
+CONFIRMATION_MARGIN = 2  # joints engaged beyond n_c that the depth rule asks for (see below)
 
 
 @dataclass(frozen=True)
@@ -165,16 +166,28 @@ class DepthChoice:
 
 
 def choose_power_grasp_depth(
-    spec: RobotSpec, bottle: GraspObject, params: FingerFlowParams, torque_min: float = 0.1, joints_min: int = 6
+    spec: RobotSpec,
+    bottle: GraspObject,
+    params: FingerFlowParams,
+    torque_min: float = 0.1,
+    joints_min: int = 6,
+    margin: int = CONFIRMATION_MARGIN,
 ) -> DepthChoice:
     """The power grasp's depth rule (ours): the fingers of a power grasp close *on* the object
     with a margin for the confirmation (Sec. 6: ``n_c`` joints with ``|τ_ext| ≥ τ_min`` for a
-    second). In closed loop the object settles 1-3 cm off ``x*`` and single contacts come and
-    go, so a grasp that engages ``n_c`` joints at ``x*`` is confirmed only by luck; the rule
-    asks for twice as many. From ``q_{f,d}``, deepen the metacarpal flexion of the fingers but
-    the thumb in steps of ``DEPTH_STEP`` to the first depth at which the fewest joints engaged
-    over the four gravity directions (:func:`grip_check`) are at least ``2 n_c`` and ``bottle``
-    is held in all four (the last tried if none is within ``DEPTH_STEPS``)."""
+    second). From ``q_{f,d}``, deepen the metacarpal flexion of the fingers but the thumb in
+    steps of ``DEPTH_STEP`` to the first depth at which the fewest joints engaged over the four
+    gravity directions (:func:`grip_check`) are at least ``n_c + margin`` and ``bottle`` is held
+    in all four (the last tried if none is within ``DEPTH_STEPS``).
+
+    Why a margin, and why ``2``: in closed loop the object settles 1-3 cm off ``x*`` and single
+    contacts come and go, so a grasp that engages exactly ``n_c`` joints at ``x*`` is confirmed
+    only by luck (the 5 cm bottle at depth 0 engages 6: Table 3's small cells timed out at
+    ``x*``). Every step deeper takes the fingers further out of the hull as they close (the
+    paper's rule that the hull covers the fingers; `fingerflow grip ... --coverage`), and the
+    approach pays for it: on the 6 cm roly-poly the fitted grasp engages 8 and the floating hand
+    held 99 of 100 with it, 92 with 0.1 rad more (0.13.0's margin of ``n_c``; docs/results.md).
+    ``2`` is the margin of that grasp; a margin of 1 is not measured."""
     depths: list[float] = []
     engaged: list[int] = []
     held: list[int] = []
@@ -185,7 +198,7 @@ def choose_power_grasp_depth(
         depths.append(depth)
         engaged.append(min(r.engaged for r in reports))
         held.append(sum(r.held for r in reports))
-        if engaged[-1] >= 2 * joints_min and held[-1] == len(GRAVITY_DIRECTIONS):
+        if engaged[-1] >= joints_min + margin and held[-1] == len(GRAVITY_DIRECTIONS):
             break
     return DepthChoice(tuple(depths), tuple(engaged), tuple(held), spec.deepened(params.power_grasp, depths[-1]))
 

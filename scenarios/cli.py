@@ -88,7 +88,8 @@ def _with_radius(name: str, scenario: Any, radius: float) -> Any:
 
 
 def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
-    from fingerflow.robots.grip import GRAVITY_DIRECTIONS, choose_power_grasp_depth, grip_check
+    from fingerflow.robots.coverage import power_grasp_coverage
+    from fingerflow.robots.grip import CONFIRMATION_MARGIN, GRAVITY_DIRECTIONS, choose_power_grasp_depth, grip_check
 
     scenario = _scenario(args.scenario)
     if scenario.bottle is None:
@@ -100,11 +101,18 @@ def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
     if args.choose:
         # the rule deepens the robot's own power grasp, not the one already deepened for r_o
         base = scenario.controller.finger_flow.with_changes(power_grasp=robot.finger_flow.power_grasp)
+        margin = CONFIRMATION_MARGIN if args.margin is None else args.margin
         choice = choose_power_grasp_depth(
-            robot, scenario.bottle, base, scenario.sequence.torque_min, scenario.sequence.joints_min
+            robot, scenario.bottle, base, scenario.sequence.torque_min, scenario.sequence.joints_min, margin
         )
+        out["margin_joints"] = margin
         for depth, engaged, held in zip(choice.depths, choice.engaged, choice.held, strict=True):
-            out[f"depth_{depth:.1f}"] = {"engaged_joints": engaged, "held": held}
+            closed = robot.deepened(base.power_grasp, depth)
+            out[f"depth_{depth:.1f}"] = {
+                "engaged_joints": engaged,
+                "held": held,
+                "hull_coverage_closed": power_grasp_coverage(robot, closed),
+            }
         out["chosen_depth_rad"] = choice.depth
         out["robot_depth_rad"] = robot.grasp_depth_for(scenario.bottle.radius)  # robot.yaml's grasp_depth
         by_finger = {f: choice.power_grasp[robot.finger_mask(f)] for f in robot.fingers}
@@ -212,7 +220,13 @@ def register(sub: Any, bench: Any) -> None:
     p.add_argument(
         "--choose",
         action="store_true",
-        help="the power grasp's depth rule: deepen the fingers' metacarpal flexion until 2 n_c joints engage",
+        help="the power grasp's depth rule: deepen the fingers' metacarpal flexion until n_c + margin joints engage",
+    )
+    p.add_argument(
+        "--margin",
+        type=cli.number_flag(int, 0, 20, "a whole number of joints in [0, 20]"),
+        default=None,
+        help="with --choose: the joints engaged beyond n_c the rule asks for (default: robots/grip.py's 2)",
     )
     p.add_argument(
         "--radius",

@@ -23,13 +23,13 @@ joints:
 # The power grasp by the object's radius: finger_flow.yaml's power_grasp (fitted on a 6 cm
 # cylinder) with depth [rad] added to the four fingers' metacarpal flexion, linear in between,
 # held beyond the ends. Each depth is the power grasp's depth rule's pick (robots/grip.py) on
-# the object of that radius the scenarios grasp: the first 0.1 rad step at which twice the
-# confirmation's n_c joints feel it in all four gravity directions, held in all four. Engaged
-# at 0 / 0.1 / 0.2 rad: the experiments' 5 cm bottle 6/7/12 (`fingerflow grip tabletop
-# --choose`), the 6 cm roly-poly 8/12 (`fingerflow grip roly_poly --choose`), Table 3's 7 cm
-# roly-poly 15 (`... --radius 0.035`). One depth per radius: Table 3's 5 cm roly-poly alone
-# would take 0.3 (6/8/9/14 at 0-0.3 rad; `... --radius 0.025`).
-grasp_depth: {radius: [0.025, 0.03, 0.035], depth: [0.2, 0.1, 0.0]}
+# the objects of that radius the scenarios grasp: the first 0.1 rad step at which n_c + 2 joints
+# feel it in all four gravity directions, held in all four. Engaged at 0 / 0.1 / 0.2 rad: the
+# experiments' 5 cm bottle 6/7/12 (`fingerflow grip tabletop --choose`), Table 3's 5 cm
+# roly-poly 6/8 (`fingerflow grip roly_poly --choose --radius 0.025`: 0.1), the 6 cm roly-poly
+# 8 (`fingerflow grip roly_poly --choose`), Table 3's 7 cm roly-poly 15 (`... --radius 0.035`).
+# One depth per radius, the deeper of two picks: 0.2 at 2.5 cm.
+grasp_depth: {radius: [0.025, 0.03, 0.035], depth: [0.2, 0.0, 0.0]}
 home:                            # arm [rad]: hand forward at ~1.15 m, palm facing left
   arm: [0.3, 0.15, 0.0, 1.4, 0.0]
   fingers: hand_cage             # hand_cage | power_grasp (from finger_flow), or 20 values

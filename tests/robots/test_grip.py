@@ -56,13 +56,16 @@ def _ketchup() -> GraspObject:
     return bottle
 
 
-@pytest.mark.parametrize("radius", [0.03, 0.035])
-def test_the_robots_grasp_depth_is_the_depth_rules_choice_on_the_roly_poly(neodavid: RobotSpec, radius: float) -> None:
-    """robot.yaml's ``grasp_depth`` at the roly-poly's radii (the scenario's 6 cm, Table 3's
-    7 cm): from the grasp fitted on the 6 cm cylinder, the rule deepens to the first depth at
-    which twice the confirmation's n_c = 6 joints feel the roly-poly of that radius (at
-    ``x*3 = max(3 cm, r)``, as ``fingerflow grip roly_poly --choose --radius``) in every
-    gravity direction, and it is held in all four."""
+@pytest.mark.parametrize(("radius", "pick"), [(0.025, 0.1), (0.03, 0.0), (0.035, 0.0)])
+def test_the_robots_grasp_depth_is_the_depth_rules_choice_on_the_roly_poly(
+    neodavid: RobotSpec, radius: float, pick: float
+) -> None:
+    """robot.yaml's ``grasp_depth`` at the roly-poly's radii (Table 3's 5 and 7 cm, the
+    scenario's 6 cm): from the grasp fitted on the 6 cm cylinder, the rule deepens to the first
+    depth at which the confirmation's n_c = 6 joints and a margin of 2 feel the roly-poly of that
+    radius (at ``x*3 = max(3 cm, r)``, as ``fingerflow grip roly_poly --choose --radius``) in
+    every gravity direction, and it is held in all four. The table takes that pick, or at 2.5 cm
+    the 5 cm bottle's deeper one (the next test)."""
     scenario = load_scenario(SHIPPED["roly_poly"])
     assert scenario.bottle is not None
     bottle = replace(scenario.bottle, radius=radius)
@@ -70,9 +73,13 @@ def test_the_robots_grasp_depth_is_the_depth_rules_choice_on_the_roly_poly(neoda
     flow = replace(params.flow, attractor_height=max(params.flow.attractor_height, radius))
     base = params.with_changes(flow=flow, power_grasp=neodavid.finger_flow.power_grasp)
     choice = choose_power_grasp_depth(neodavid, bottle, base, torque_min=0.1, joints_min=6)
-    assert choice.depth == pytest.approx(neodavid.grasp_depth_for(radius)), choice
-    assert np.allclose(choice.power_grasp, neodavid.power_grasp_for(radius)) and choice.held[-1] == 4, choice
-    assert choice.engaged[-1] >= 12 and all(e < 12 for e in choice.engaged[:-1]), choice
+    assert choice.depth == pytest.approx(pick), choice
+    assert choice.engaged[-1] >= 8 and all(e < 8 for e in choice.engaged[:-1]) and choice.held[-1] == 4, choice
+    if radius > 0.025:
+        assert choice.depth == pytest.approx(neodavid.grasp_depth_for(radius)), choice
+        assert np.allclose(choice.power_grasp, neodavid.power_grasp_for(radius))
+    else:
+        assert choice.depth < neodavid.grasp_depth_for(radius)
 
 
 def test_the_robots_grasp_depth_at_2_5_cm_is_the_depth_rules_choice_on_the_5_cm_bottle(neodavid: RobotSpec) -> None:
@@ -81,6 +88,6 @@ def test_the_robots_grasp_depth_at_2_5_cm_is_the_depth_rules_choice_on_the_5_cm_
     fitted = neodavid.finger_flow
     choice = choose_power_grasp_depth(neodavid, _ketchup(), fitted, torque_min=0.1, joints_min=6)
     assert choice.depth == pytest.approx(neodavid.grasp_depth_for(0.025)) == pytest.approx(0.2), choice
-    assert choice.engaged[0] <= 6 and choice.engaged[1] < 12 <= choice.engaged[2] and choice.held[2] == 4, choice
+    assert choice.engaged[0] <= 6 and choice.engaged[1] < 8 <= choice.engaged[2] and choice.held[2] == 4, choice
     scenario = load_scenario(SHIPPED["tabletop"])  # and the scenario runs with that grasp
     assert np.allclose(scenario.controller.finger_flow.power_grasp, choice.power_grasp)

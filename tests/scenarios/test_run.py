@@ -141,13 +141,26 @@ def test_grip_command_reports_every_gravity_direction(capsys: pytest.CaptureFixt
 
 
 def test_grip_choose_reports_the_depth_rule_and_its_power_grasp(capsys: pytest.CaptureFixture[str]) -> None:
-    """On a 7 cm roly-poly the robot's own grasp already engages twice n_c: depth 0, as the
+    """On a 7 cm roly-poly the robot's own grasp already engages n_c + 2: depth 0, as the
     robot's grasp_depth table says for that radius."""
     assert main(["grip", "roly_poly", "--choose", "--radius", "0.035", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
-    assert figures["object_radius_m"] == 0.035 and figures["depth_0.0"]["engaged_joints"] >= 12
-    assert figures["chosen_depth_rad"] == figures["robot_depth_rad"] == 0.0
+    assert figures["object_radius_m"] == 0.035 and figures["depth_0.0"]["engaged_joints"] >= 8
+    assert figures["chosen_depth_rad"] == figures["robot_depth_rad"] == 0.0 and figures["margin_joints"] == 2
     assert figures["power_grasp"]["index"] == [0.0, 1.0, 1.0, 0.8] and next(iter(figures["power_grasp"])) == "thumb"
+
+
+def test_grip_choose_margin_trades_the_confirmation_against_the_hulls_coverage(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A margin of n_c (0.13.0's rule) deepens the 6 cm roly-poly's grasp one step past the
+    table's pick, and that step takes more of the closed hand out of the hull."""
+    assert main(["grip", "roly_poly", "--choose", "--margin", "6", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert figures["chosen_depth_rad"] == pytest.approx(0.1) and figures["robot_depth_rad"] == 0.0
+    shallow, deep = figures["depth_0.0"], figures["depth_0.1"]
+    assert shallow["engaged_joints"] < 12 <= deep["engaged_joints"]
+    assert deep["hull_coverage_closed"] < shallow["hull_coverage_closed"] - 0.03
 
 
 def test_a_folder_holding_another_run_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -228,6 +241,7 @@ def test_user_errors_are_one_line_naming_the_cause(tmp_path: Path, capsys: pytes
     for argv, flag in (
         (["run", "roly_poly", "--seed", "-1"], "--seed"),
         (["run", "roly_poly", "--trials", "0"], "--trials"),
+        (["grip", "roly_poly", "--choose", "--margin", "-1"], "--margin"),
     ):
         with pytest.raises(SystemExit):
             main(argv)
