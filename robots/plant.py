@@ -100,6 +100,7 @@ class Plant:
         self._free_dofs: dict[str, int] = {}
         self._is_hand = np.zeros(self.model.nbody, dtype=bool)
         self._is_hand[list(self.index.hand_bodies)] = True
+        self._body_names = [self.model.body(i).name for i in range(self.model.nbody)]
         self.reset(robot.home(), np.eye(4) if self.floating else None)
 
     def is_robot_body(self, body: int) -> bool:
@@ -353,17 +354,20 @@ class Plant:
     def hand_touch(self, body: int) -> tuple[str, FloatArray] | None:
         """The first hand link (in contact order) touching body ``body`` (an id) and the
         contact's point in the world (3,) [m], or ``None``."""
-        n = self.data.ncon
-        if n == 0:
+        if self.data.ncon == 0:
             return None
-        a = self.model.geom_bodyid[self.data.contact.geom1[:n]]
-        b = self.model.geom_bodyid[self.data.contact.geom2[:n]]
-        other = np.where(a == body, b, np.where(b == body, a, 0))  # 0, the world, is not the hand
-        hits = np.flatnonzero(self._is_hand[other])
-        if not hits.size:
+        contacts = self.data.contact
+        contact, other = plant_kernel.first_hand_contact(
+            contacts.geom1[: self.data.ncon],
+            contacts.geom2[: self.data.ncon],
+            self.model.geom_bodyid,
+            self._is_hand,
+            body,
+        )
+        if contact < 0:
             return None
-        point: FloatArray = self.data.contact.pos[hits[0]].copy()
-        return str(self.model.body(int(other[hits[0]])).name), point
+        point: FloatArray = contacts.pos[contact].copy()
+        return self._body_names[other], point
 
     def finger_torques(self, touching: str | None = None) -> FloatArray:
         """``τ_ext`` of the finger joints [N m] (grasp confirmation, Sec. 6)."""

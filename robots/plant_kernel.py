@@ -39,3 +39,17 @@ def external_forces(
         forces[row] = efc_force[row]
         left = True
     return forces, left
+
+
+@jit
+def first_hand_contact(
+    geom1: np.ndarray, geom2: np.ndarray, geom_body: np.ndarray, is_hand: np.ndarray, body: int
+) -> tuple[int, int]:
+    """The first contact (in MuJoCo's order) between body ``body`` and a hand body, and that
+    hand body: ``(contact, hand body)``, or ``(-1, -1)`` if there is none."""
+    for contact in range(geom1.shape[0]):
+        a, b = geom_body[geom1[contact]], geom_body[geom2[contact]]
+        other = b if a == body else a if b == body else 0  # 0, the world, is not the hand
+        if is_hand[other]:
+            return contact, other
+    return -1, -1
