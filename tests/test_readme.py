@@ -22,7 +22,7 @@ def test_the_embedding_loop_grasps_without_mujoco() -> None:
     exec(compile(_block_after("### A whole loop in your stack"), "README.md", "exec"), namespace)
     x, ff, out = namespace["x"], namespace["ff"], namespace["out"]
     # the shipped rules' closing hull holds the object within 1 cm of x* (as `fingerflow reach`),
-    # the fingers closed: 7.0 mm and 0.92 with the robot's own power grasp (0.13.0; 7.8 mm and
+    # the fingers closed: 7.0 mm and 0.92 with the robot's own power grasp (0.13.0, 0.14.0; 7.8 mm and
     # 0.90 with 0.12.0's deeper one): a grasp that grips by pressing closes into the object's
     # place, so the closed hull stops the object short of x*
     assert np.linalg.norm(np.asarray(x) - ff.attractor) < 1e-2  # type: ignore[attr-defined]

@@ -81,9 +81,10 @@ def test_a_floating_hand_lifts_a_bottle_in_a_side_grasp_without_slip(neodavid: R
     bottle held by friction pulled it down and slid out (4 cm in a 10 cm lift). An upright
     roly-poly at x* with the paper's R_d (the palm vertical), the fingers closed to the power
     grasp for its radius, lifted 10 cm and carried 30 cm, stays within 1 cm of where it was
-    closed (the bug slid it 4 cm in the lift alone). Measured: 0.7 cm with the grasp for 6 cm
-    (0.13.0); 1.7 cm with 0.12.0's one grasp for every object (0.1 rad deeper, bound 2 cm then),
-    which squeezed the bottle 8 mm out of the palm as it settled."""
+    closed (the bug slid it 4 cm in the lift alone). Measured: 0.6 cm with the fitted grasp, the
+    grasp for 6 cm since 0.14.0; 0.7 cm with 0.13.0's (0.1 rad deeper); 1.7 cm with 0.12.0's
+    one grasp for every object (0.2 rad deeper, bound 2 cm then), which squeezed the bottle 8 mm
+    out of the palm as it settled."""
     spec = neodavid.with_plant(mount="floating")
     bottle = GraspObject(
         position=(0.4, -0.2, 1.0001), radius=0.03, height=0.2, mass=0.4, com_offset=-0.085, round_base=True

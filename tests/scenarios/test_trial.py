@@ -89,12 +89,12 @@ def test_a_cylinder_at_rest_at_the_attractor_is_grasped_held_and_poured(tmp_path
     for trial in range(2):
         row = run_trial(scenario, trial)
         assert row["outcome"] == "success" and row["grasped"] and row["held"], row
-        # the closing moves the bottle a little (trials 0-3: 2.5, 0.8, 1.9, 1.8 cm with the grasp
-        # for its 6 cm, 0.13.0; 2.4, 1.1, 1.2, 2.2 cm with 0.12.0's one deeper grasp; 1.6, 0.7,
-        # 0.7, 0.7 cm with 0.11.0's), far inside the 8 cm of a grasp. Confirmed after the 1 s
-        # hold: trials 0-3 at 2.84, 1.14, 1.13, 1.13 s (trial 0's first closing pushes the
-        # bottle, the law reopens to ε 0.1 and closes again from 1.0 s; 0.12.0: all below 2 s)
-        assert 1.0 < row["time_to_grasp"] < 3.0 and row["distance_at_confirmation"] < 0.03
+        # the closing moves the bottle a little (trials 0-3: 1.6, 0.6, 0.7, 0.7 cm with the grasp
+        # for its 6 cm, 0.14.0; 2.5, 0.8, 1.9, 1.8 cm with 0.13.0's, 0.1 rad deeper; 2.4, 1.1,
+        # 1.2, 2.2 cm with 0.12.0's one deeper grasp), far inside the 8 cm of a grasp. Confirmed
+        # after the 1 s hold: trials 0-3 at 1.14, 1.15, 1.14, 1.14 s (0.13.0: trial 0's first
+        # closing pushed the bottle, the law reopened and closed again, 2.84 s)
+        assert 1.0 < row["time_to_grasp"] < 2.0 and row["distance_at_confirmation"] < 0.02
         # the first touch is reported where it is on the object: on its surface, in its frame
         x, y, z = row["first_touch"]["on_object"]
         b = scenario.bottle
