@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import itertools
 from dataclasses import replace
 from pathlib import Path
 
@@ -92,11 +93,16 @@ def test_bad_fields_are_named(tmp_path: Path) -> None:
 
 def test_the_power_grasp_closes_deeper_on_a_thinner_object(neodavid: RobotSpec) -> None:
     """``grasp_depth`` (robot.yaml): the rule's depth at each radius, linear in between, held
-    beyond the ends; only the four fingers' metacarpal joints move."""
+    beyond the ends; only the four fingers' metacarpal joints move. The shipped table never
+    closes a thicker object deeper; the interpolation is checked on a table of its own."""
     base = neodavid.finger_flow.power_grasp
+    radii = [0.01, 0.025, 0.0275, 0.03, 0.0325, 0.035, 0.05]
+    shipped = [neodavid.grasp_depth_for(r) for r in radii]
+    assert all(a >= b for a, b in itertools.pairwise(shipped)) and shipped[0] > shipped[-1]
+    table = replace(neodavid, grasp_depth=((0.025, 0.2), (0.03, 0.1), (0.035, 0.0)))
     for radius, depth in ((0.025, 0.2), (0.0275, 0.15), (0.03, 0.1), (0.035, 0.0), (0.01, 0.2), (0.05, 0.0)):
-        assert neodavid.grasp_depth_for(radius) == pytest.approx(depth)
-        change = (neodavid.power_grasp_for(radius) - base).reshape(5, 4)
+        assert table.grasp_depth_for(radius) == pytest.approx(depth)
+        change = (table.power_grasp_for(radius) - base).reshape(5, 4)
         assert np.all(change[0] == 0.0) and np.allclose(change[1:, 1], depth) and np.all(change[1:, [0, 2, 3]] == 0.0)
     with pytest.raises(ConfigError, match=r"robot.grasp_depth.radius: must be radii > 0 in increasing order"):
         replace(neodavid, grasp_depth=((0.03, 0.1), (0.02, 0.2)))  # the type checks, however it is built
