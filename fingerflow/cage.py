@@ -27,7 +27,7 @@ import numpy as np
 from fingerflow._checks import FloatArray
 from fingerflow.controller import FingerFlow
 from fingerflow.fingers import finger_targets
-from fingerflow.params import axis_angle
+from fingerflow.params import spun
 
 STAGES = (0.0, 0.25, 0.5, 0.75, 1.0)  # closing stages ε at which the clearance is taken
 
@@ -73,12 +73,6 @@ def cage_fit(ff: FingerFlow, rotation: FloatArray, half_length: float, spin_deg:
     points = axis_points(ff.attractor, np.asarray(rotation)[:, 2], half_length, p.object_radius / 4.0)
     per_stage = tuple(float(ff.hull(finger_targets(e, p.hand_cage, p.power_grasp)).gamma(points).min()) for e in STAGES)
     return CageFit(spin_deg=spin_deg, per_stage=per_stage)
-
-
-def spun(rotation: FloatArray, spin_deg: float) -> FloatArray:
-    """``R_z(θ) R``: ``rotation`` turned by ``spin_deg`` [deg] about the palm normal ``x3``."""
-    result: FloatArray = axis_angle(np.array([0.0, 0.0, 1.0]), np.deg2rad(spin_deg)) @ rotation
-    return result
 
 
 def choose_desired_rotation(ff: FingerFlow, half_length: float, step_deg: float = 5.0) -> tuple[FloatArray, CageFit]:

@@ -29,6 +29,15 @@ def axis_angle(axis: FloatArray, angle: float) -> FloatArray:
     return result
 
 
+def spun(rotation: FloatArray, spin_deg: float) -> FloatArray:
+    """``R_z(θ) R``: ``rotation`` turned by ``spin_deg`` [deg] about the palm normal ``x3``
+    (exactly ``rotation`` for ``θ = 0``)."""
+    if spin_deg == 0.0:
+        return np.asarray(rotation, dtype=float)
+    result: FloatArray = axis_angle(np.array([0.0, 0.0, 1.0]), np.deg2rad(spin_deg)) @ rotation
+    return result
+
+
 @dataclass(frozen=True)
 class FingerFlowParams:
     """Everything Finger Flow needs besides the measured state.
@@ -42,7 +51,9 @@ class FingerFlowParams:
             ``r_o`` about the axis segment of half-length ``object_half_length``; the flow is
             corrected where that axis comes near the hull, :mod:`fingerflow.extent`).
         object_half_length: ``L`` [m] of that segment (a cylinder of height ``h``: ``h/2 - r_o``).
-        desired_rotation: ``ᴴR_d``, the object's desired orientation in ``{H}``.
+        desired_rotation: ``ᴴR_d``, the object's desired orientation in ``{H}`` (Eq. (20));
+            the YAML gives it as ``R_z(spin_deg) R(axis, angle_deg)``, the spin a turn about
+            the palm normal ``x3`` (the grasp pose's rules, :mod:`fingerflow.cage`).
         stiffness: ``K = diag(k_1, k_2, k_3)`` [1/s] of the orientation regulator (Eq. (20)).
             Not in the paper; the default ``20`` makes orientation (rate ``k/2 = 10``) twice
             as fast as translation (``a_1 = 5``), as Sec. 4.3.2 asks.
@@ -176,6 +187,7 @@ class FingerFlowParams:
         if np.linalg.norm(axis) == 0.0:
             raise ConfigError(f"desired_rotation.axis: must be non-zero, got {list(axis)}")
         desired = axis_angle(axis, np.deg2rad(rot.number("angle_deg")))
+        desired = spun(desired, rot.number("spin_deg"))  # R_z(spin) R(axis, angle)
         rot.done()
         # the fields' checks are the type's (__post_init__); the file's defaults are DEFAULTS'
         params = FingerFlowParams(

@@ -2,9 +2,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from fingerflow.cage import STAGES, axis_points, cage_fit, choose_desired_rotation, spun
+from fingerflow.cage import STAGES, axis_points, cage_fit, choose_desired_rotation
 from fingerflow.controller import FingerFlow
 from fingerflow.fingers import finger_targets
+from fingerflow.params import spun
 
 
 def test_axis_points_span_the_segment_at_most_spacing_apart() -> None:

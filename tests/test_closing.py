@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 from fingerflow.robots.load import load_spec
 
-from fingerflow.cage import cylinder_half_length, spun
+from fingerflow.cage import cylinder_half_length
 from fingerflow.closing import closing_check, closing_starts, finger_gain_candidates
 from fingerflow.controller import FingerFlow
 from fingerflow.kinematic import reach
-from fingerflow.params import FingerFlowParams
+from fingerflow.params import FingerFlowParams, spun
 
 SEED = 11  # not the seed the rule's gain was chosen on
 CHOSEN = np.array([1280.0, 1280.0, 260.0])  # `fingerflow closing --choose` for neoDavid (its README)
@@ -47,7 +47,10 @@ def test_the_candidates_start_at_the_papers_gain() -> None:
 
 
 def test_fingers_that_follow_exactly_and_a_bad_lag(neodavid_ff: FingerFlow) -> None:
-    start = neodavid_ff.attractor + np.array([0.0, 0.0, 0.2])
+    """Off the hull's axis: on it (x1 = x2 = 0) the meridian angle is undefined and the
+    closed hand's Γ differs on its two sides (1.44 and 1.65 at x*), so a start exactly on it
+    turns on the last bit of ᴴR_d (from x* the object drifts 4 mm once the fingers close)."""
+    start = neodavid_ff.attractor + np.array([1e-3, 0.0, 0.2])
     out = reach(neodavid_ff, start, neodavid_ff.params.desired_rotation, close_fingers=True, finger_time_constant=0.0)
     assert out.position_error_m < 0.01 and out.finger_error_rad < 1e-6
     with pytest.raises(ValueError, match="finger_time_constant"):

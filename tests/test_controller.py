@@ -19,6 +19,23 @@ def test_default_parameters_are_table_d9(ff: FingerFlow) -> None:
     assert p.object_radius == 0.025
 
 
+def test_the_desired_rotation_is_spun_about_the_palm_normal(tmp_path: Path) -> None:
+    """``desired_rotation: {spin_deg: θ}`` is ``R_z(θ) R(axis, angle)``: the object's axis
+    turned in the palm's plane, the palm normal's column kept; 0 leaves the rotation exact."""
+    from fingerflow.params import axis_angle, spun
+
+    path = tmp_path / "ff.yaml"
+    path.write_text("desired_rotation: {spin_deg: 25.0}\n")
+    rotation = FingerFlow.from_yaml(path).params.desired_rotation
+    paper = FingerFlowParams.default().desired_rotation
+    c, s = np.cos(np.radians(25.0)), np.sin(np.radians(25.0))
+    assert np.allclose(rotation, np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ paper, atol=1e-15)
+    assert np.allclose(rotation[:, 2], [s, -c, 0.0]) and np.allclose(rotation[2], paper[2])  # in the palm's plane
+    assert np.array_equal(spun(paper, 0.0), paper)
+    assert np.allclose(spun(spun(paper, 25.0), -25.0), paper)
+    assert np.allclose(axis_angle(np.array([0, 0, 1.0]), 0.0), np.eye(3))
+
+
 def test_step_returns_immutable_references(ff: FingerFlow) -> None:
     q = ff.params.hand_cage
     out = ff.step(np.array([0.25, 0.05, 0.15]), np.eye(3), q)

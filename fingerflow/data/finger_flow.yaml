@@ -10,9 +10,10 @@ gamma0: 150.0                    # Γ0 of Eq. (B.14)
 eta_form: renormalised           # renormalised (η = 1 on the boundary) | paper
 s1_continuity: blend              # blend (ours) | virtual_ellipse (App. B.3, the paper's)
 s1_blend: 1.0                    # κ of the blend β at s_1 (ours)
-desired_rotation:                # ᴴR_d = R_x(π/2)
+desired_rotation:                # ᴴR_d = R_z(spin) R(axis, angle) = R_x(π/2)
   axis: [1.0, 0.0, 0.0]
   angle_deg: 90.0
+  spin_deg: 0.0                  # a turn about the palm normal x3 after it (ours: the grasp pose's rules, fingerflow/cage.py)
 stiffness: [20.0, 20.0, 20.0]    # K of Eq. (20) [1/s] (not in the paper: ours)
 object_symmetry: none            # none (the paper: Eq. (20) to R_d exactly) | axis (ours: a cylinder, any spin about its axis)
 finger_gain: [80.0, 1.0, 260.0]  # Q_f of Eq. (33) [1/m^2]

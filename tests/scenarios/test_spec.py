@@ -71,10 +71,11 @@ def test_a_nested_override_keeps_the_defaults_beside_it(tmp_path: Path) -> None:
 
     scenario = load_scenario(_file(tmp_path, "controller: {finger_flow: {desired_rotation: {angle_deg: 80}}}\n"))
     from fingerflow._yaml import load_mapping
-    from fingerflow.params import axis_angle
+    from fingerflow.params import axis_angle, spun
 
-    shipped = load_mapping(scenario.robot.urdf.parent / "finger_flow.yaml")["desired_rotation"]["axis"]
-    expected = axis_angle(np.asarray(shipped, dtype=float), np.radians(80))  # the robot's axis, the new angle
+    shipped = load_mapping(scenario.robot.urdf.parent / "finger_flow.yaml")["desired_rotation"]
+    turned = axis_angle(np.asarray(shipped["axis"], dtype=float), np.radians(80))  # the robot's axis, the new angle
+    expected = spun(turned, shipped.get("spin_deg", 0.0))  # and the robot's spin, if it gives one
     assert np.allclose(scenario.controller.finger_flow.desired_rotation, expected)
     assert deep_merge({"a": {"b": 1, "c": [1, 2]}, "d": "x"}, {"a": {"c": [3]}, "d": {"e": 1}}) == {
         "a": {"b": 1, "c": [3]},
