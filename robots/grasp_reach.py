@@ -22,6 +22,11 @@ places where the arm can hold the object at this pose, the 5x5 task Jacobian
 out) loses rank, and near it the arm cannot turn the object's axis while it holds ``x*``
 still. :attr:`GraspPosture.conditioning` is its smallest singular value: the object's place
 should keep it well above 0 as well as the limits' margin.
+
+The pose's spin about the palm normal moves where that border lies: the cage rule
+(:mod:`fingerflow.cage`) admits a range of spins for an object, and :func:`choose_grasp_spin`
+takes from it the one the arm holds best over the places a scenario puts the object
+(:class:`SpinReach`; ``fingerflow pose SCENARIO --choose``).
 """
 
 from __future__ import annotations
@@ -33,6 +38,8 @@ from fingerflow.robots.pinocchio_model import PinocchioRobot
 from scipy.optimize import least_squares
 
 from fingerflow._checks import FloatArray
+from fingerflow.controller import FingerFlow
+from fingerflow.params import spun
 
 POSITION_SCALE = 5e-4  # σ [m]: a position residual of σ weighs as much as a unit axis error
 TOLERANCE = 0.5  # |r| below this counts as reached (x* within ~0.25 mm, the axis within ~0.4°)
@@ -148,3 +155,58 @@ def posture_placing_object(
         return None
     found: FloatArray = np.concatenate([fit.x, np.asarray(near, dtype=float)[m:]])
     return found
+
+
+@dataclass(frozen=True)
+class SpinReach:
+    """The grasp pose turned by ``spin_deg`` about the palm normal (``R_z(θ) ᴴR_d``): the
+    cage rule's clearance for the object (:func:`fingerflow.cage.cage_fit`, at least 1 to
+    pass) and how the arm holds that pose over a set of object places."""
+
+    spin_deg: float  # θ [deg], a turn of the scenario's own ᴴR_d
+    cage_clearance: float
+    reached: float  # the share of the places at which the arm holds the pose within its limits
+    conditioning: float  # the median over the places of the task's conditioning (0 where not held)
+
+    @property
+    def admissible(self) -> bool:
+        """Whether the object fits the cage at this pose (the cage rule)."""
+        return self.cage_clearance >= 1.0
+
+
+def spin_reach(
+    robot: PinocchioRobot,
+    ff: FingerFlow,
+    centres: list[FloatArray],
+    spins_deg: list[float],
+    starts: list[FloatArray],
+) -> list[SpinReach]:
+    """:class:`SpinReach` of each spin ``θ`` [deg] of ``ff``'s ``ᴴR_d`` for the upright
+    object (``ff``'s ``r_o`` and half-length) at ``centres`` [m, world]; the arm's figures are
+    taken only where the cage rule passes (else 0)."""
+    from fingerflow.cage import cage_fit
+
+    params = ff.params
+    attractor = np.array([0.0, 0.0, params.flow.attractor_height])
+    up = np.array([0.0, 0.0, 1.0])
+    out = []
+    for spin in spins_deg:
+        rotation = spun(params.desired_rotation, spin)
+        clearance = cage_fit(ff, rotation, params.object_half_length, spin).clearance
+        reached, conditioning = 0.0, 0.0
+        if clearance >= 1.0:
+            found = [grasp_posture(robot, c, up, attractor, rotation, starts) for c in centres]
+            reached = sum(f is not None for f in found) / len(found)
+            conditioning = float(np.median([0.0 if f is None else f.conditioning for f in found]))
+        out.append(SpinReach(float(spin), clearance, reached, conditioning))
+    return out
+
+
+def choose_grasp_spin(reaches: list[SpinReach]) -> SpinReach | None:
+    """The grasp pose's reach rule: of the spins the cage rule admits, the one the arm holds
+    best (the largest median conditioning; on a tie the smallest turn). ``None`` if the cage
+    admits none."""
+    admissible = [r for r in reaches if r.admissible]
+    if not admissible:
+        return None
+    return max(admissible, key=lambda r: (round(r.conditioning, 6), -abs(r.spin_deg)))

@@ -138,6 +138,47 @@ def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
     return out
 
 
+def cmd_pose(args: argparse.Namespace) -> dict[str, Any]:
+    import numpy as np
+    from fingerflow.robots.grasp_reach import choose_grasp_spin, solver_starts, spin_reach
+    from fingerflow.robots.pinocchio_model import PinocchioRobot
+    from fingerflow.scenarios.start import draw_setup
+
+    from fingerflow.controller import FingerFlow
+
+    scenario = _scenario(args.scenario)
+    if scenario.bottle is None:
+        raise SystemExit(f"fingerflow pose: scenario {args.scenario!r} has no object")
+    robot = PinocchioRobot(scenario.robot)
+    # the object's start places of trials the scenario's own seed does not draw: the rule is not set on them
+    drawing = scenario.with_trials(trials=args.places, seed=args.seed)
+    centres = []
+    for k in range(args.places):
+        placed = draw_setup(drawing, k, robot).scene.bottle
+        assert placed is not None  # the scenario has an object
+        centres.append(np.asarray(placed.position))
+    spins = sorted({0.0, *(float(s) for s in np.arange(-90.0, 90.0, args.step))})  # the scenario's own among them
+    reaches = spin_reach(robot, FingerFlow(scenario.controller.finger_flow), centres, spins, solver_starts(robot, 6))
+    out: dict[str, Any] = {
+        "robot": robot.spec.name,
+        "scenario": scenario.name,
+        "places": args.places,
+        "seed": args.seed,
+    }
+    for r in reaches:
+        if r.admissible:
+            out[f"spin_{r.spin_deg:+.0f}"] = {
+                "cage_clearance": round(r.cage_clearance, 3),
+                "reached": round(r.reached, 3),
+                "conditioning": round(r.conditioning, 4),
+            }
+    own = next(r for r in reaches if r.spin_deg == 0.0)
+    out["own_admissible"], out["own_conditioning"] = own.admissible, round(own.conditioning, 4)
+    chosen = choose_grasp_spin(reaches)
+    out["chosen_spin_deg"] = None if chosen is None else chosen.spin_deg
+    return out
+
+
 def _engine(args: argparse.Namespace, command: str) -> Any:
     from fingerflow.scenarios.engine import engine_for
 
@@ -233,6 +274,23 @@ def register(sub: Any, bench: Any) -> None:
         type=cli.positive,
         default=None,
         help="the object with this radius [m] (x* lifted to it if lower, as in Table 3)",
+    )
+    p = add_command(
+        sub,
+        "pose",
+        "the grasp pose's spin about the palm normal: the spins the cage rule admits for the scenario's object, "
+        "and how the arm holds each over the object's places (the turn of the scenario's R_d it holds best)",
+        cmd_pose,
+        params=False,
+    )
+    p.add_argument("scenario", help="a scenario YAML, or a shipped one by name (its robot, object, Finger Flow)")
+    p.add_argument("--places", type=cli.count, default=20, help="object places drawn, one per trial (default 20)")
+    p.add_argument("--seed", type=cli.seed, default=1, help="their seed (default 1: not the scenarios' 0)")
+    p.add_argument(
+        "--step",
+        type=cli.number_flag(float, 1.0, 45.0, "a step in [1, 45] deg"),
+        default=5.0,
+        help="the spins tried, every STEP deg over a half turn (default 5)",
     )
     p = add_command(
         sub, "study", "run a study of the paper (Tables 2-4): its cells on the same starts", cmd_study, params=False

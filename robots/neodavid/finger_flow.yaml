@@ -20,6 +20,9 @@ power_grasp:
 #   thumb at every stage of the closing (`fingerflow cage --params FILE --object-height 0.2
 #   --choose`, FILE = this file with Table D.9's R_d: clearance 0.065 < 1); the rule's spin about
 #   the palm normal R_z(40°) R_x(π/2) clears it (1.25). Floating hand: 25 -> 56 grasped of 100.
+#   Written as its axis and angle (`{axis: [1, 0, 0], angle_deg: 90, spin_deg: 40}` is the same
+#   rotation to 2.5e-16). The experiments' 30 cm bottle, below the shoulder, is grasped at 25°
+#   (scenarios/tabletop.yaml: the arm's rule, `fingerflow pose tabletop`).
 desired_rotation: {axis: [0.8891264907159884, 0.3236155771181846, 0.32361557711818467], angle_deg: 96.7177134641804}
 # - Q_f of Eq. (33): the rule of Sec. 5 ("the object enters the hand cage before the fingers
 #   close") with this hand's real fingers (`fingerflow robot closing neodavid --params FILE

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+import pytest
 from fingerflow.robots.grasp_reach import (
     GraspPosture,
     grasp_posture,
@@ -17,7 +18,7 @@ from fingerflow.robots.spec import RobotSpec
 from fingerflow.scenarios.spec import load_scenario
 from fingerflow.scenarios.study import STUDIES, load_study
 
-from fingerflow.params import axis_angle
+from fingerflow.params import axis_angle, spun
 
 UP = np.array([0.0, 0.0, 1.0])
 
@@ -75,3 +76,29 @@ def test_the_roly_polys_place_holds_the_rules_grasp_pose_well_inside_the_limits(
     robot = PinocchioRobot(neodavid)
     found = grasp_posture(robot, centre, UP, x_star, paper, solver_starts(robot, 6))
     assert found is None or found.margin < 0.1 or found.conditioning < 0.05
+
+
+def test_the_bottles_spin_is_the_one_the_cage_admits_and_the_arm_holds_best_below_the_shoulder(
+    neodavid: RobotSpec,
+) -> None:
+    """The experiments' 30 cm bottle on the tabletop: of the grasp pose's spins, the cage rule
+    admits 21-50° (20°: clearance 0.998) and, on places of the 1 m table, the arm holds the
+    scenario's 25° (conditioning ~0.05) where the robot's 40° is singular; 5° and 20° are out."""
+    from fingerflow.robots.grasp_reach import choose_grasp_spin, spin_reach
+
+    from fingerflow.controller import FingerFlow
+
+    scenario = load_scenario("scenarios/tabletop.yaml")
+    ff = FingerFlow(scenario.controller.finger_flow)
+    assert np.allclose(ff.params.desired_rotation, spun(neodavid.finger_flow.desired_rotation, -15.0))
+    robot = PinocchioRobot(neodavid)
+    centres = [np.array([0.3, -0.1, 1.15]), np.array([0.375, -0.175, 1.15]), np.array([0.3, -0.25, 1.15])]  # table 1 m
+    reaches = spin_reach(robot, ff, centres, [-20.0, -5.0, 0.0, 15.0], solver_starts(robot, 6))
+    by_spin = {r.spin_deg: r for r in reaches}
+    assert not by_spin[-20.0].admissible and not by_spin[-5.0].admissible
+    assert by_spin[-5.0].cage_clearance == pytest.approx(0.998, abs=1e-3) and by_spin[-5.0].reached == 0.0
+    own, robots = by_spin[0.0], by_spin[15.0]
+    assert own.admissible and robots.admissible and own.reached == 1.0
+    assert own.conditioning > 0.04 and robots.conditioning < 0.005, (own, robots)
+    assert choose_grasp_spin(reaches) == own
+    assert choose_grasp_spin([by_spin[-20.0], by_spin[-5.0]]) is None

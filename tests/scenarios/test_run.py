@@ -163,6 +163,16 @@ def test_grip_choose_margin_trades_the_confirmation_against_the_hulls_coverage(
     assert deep["hull_coverage_closed"] < shallow["hull_coverage_closed"] - 0.03
 
 
+def test_pose_reports_the_spins_the_cage_admits_and_the_arms_pick(capsys: pytest.CaptureFixture[str]) -> None:
+    """The roly-poly stands at one place, where the rule keeps the robot's own spin (40°)."""
+    assert main(["pose", "roly_poly", "--places", "1", "--step", "15", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert figures["scenario"] == "roly_poly" and figures["places"] == 1 and figures["seed"] == 1
+    assert figures["own_admissible"] and figures["chosen_spin_deg"] == 0.0 and "spin_-90" not in figures
+    assert figures["own_conditioning"] == figures["spin_+0"]["conditioning"] > 0.1
+    assert all(v["cage_clearance"] >= 1.0 for k, v in figures.items() if k.startswith("spin_"))
+
+
 def test_a_folder_holding_another_run_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """Issue 16, item 1: another scenario, seed or controller into the same --out never
     resumes from the other run's rows; more trials of the same run do."""
@@ -242,6 +252,7 @@ def test_user_errors_are_one_line_naming_the_cause(tmp_path: Path, capsys: pytes
         (["run", "roly_poly", "--seed", "-1"], "--seed"),
         (["run", "roly_poly", "--trials", "0"], "--trials"),
         (["grip", "roly_poly", "--choose", "--margin", "-1"], "--margin"),
+        (["pose", "roly_poly", "--step", "0"], "--step"),
     ):
         with pytest.raises(SystemExit):
             main(argv)
