@@ -1,5 +1,7 @@
-"""The plant's per-tick bookkeeping of MuJoCo's contacts, compiled (numba): which contact
-constraints count for ``τ_ext`` (:meth:`fingerflow.robots.plant.Plant.contact_torques`)."""
+"""The plant's per-tick work around ``mj_step``, compiled (numba): which contact constraints
+count for ``τ_ext`` (:meth:`fingerflow.robots.plant.Plant.contact_torques`), the hand's first
+touch, and the servos' references (the fingers' ramp, the arm's anti-windup), where numpy's
+fancy indexing cost more than the step's physics left to Python (~27 µs of a tick)."""
 
 from __future__ import annotations
 
@@ -53,3 +55,23 @@ def first_hand_contact(
         if is_hand[other]:
             return contact, other
     return -1, -1
+
+
+@jit
+def ramp_references(ctrl: FloatArray, actuators: np.ndarray, target: FloatArray, step: FloatArray) -> None:
+    """One timestep of position-servo references toward ``target`` [rad]: each reference
+    ``ctrl[actuators[i]]`` moves by ``target[i] - reference`` clipped to ``±step[i]``, in place."""
+    for i in range(actuators.shape[0]):
+        reference = ctrl[actuators[i]]
+        ctrl[actuators[i]] = reference + min(max(target[i] - reference, -step[i]), step[i])
+
+
+@jit
+def clamp_references(
+    act: FloatArray, activations: np.ndarray, qpos: FloatArray, joints: np.ndarray, lead: float
+) -> None:
+    """Anti-windup: each integrated-velocity servo's reference ``act[activations[i]]`` kept
+    within ``lead`` [rad] of its joint ``qpos[joints[i]]``, in place."""
+    for i in range(activations.shape[0]):
+        q = qpos[joints[i]]
+        act[activations[i]] = min(max(act[activations[i]], q - lead), q + lead)

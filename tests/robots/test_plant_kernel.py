@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 import numpy as np
-from fingerflow.robots.plant_kernel import external_forces, first_hand_contact
+from fingerflow.robots.plant_kernel import clamp_references, external_forces, first_hand_contact, ramp_references
 
 
 def test_only_contacts_between_the_robot_and_the_world_outside_it_count() -> None:
@@ -34,3 +34,20 @@ def test_the_first_hand_contact_with_a_body_in_contact_order() -> None:
     assert first_hand_contact(geom1[[0, 1, 2, 4]], geom2[[0, 1, 2, 4]], geom_body, is_hand, 4) == (3, 1)
     assert first_hand_contact(geom1[:3], geom2[:3], geom_body, is_hand, 4) == (-1, -1)
     assert first_hand_contact(geom1[:0], geom2[:0], geom_body, is_hand, 4) == (-1, -1)
+
+
+def test_the_servo_references_ramp_and_stay_near_their_joints_as_the_numpy_forms_did(rng: np.random.Generator) -> None:
+    """The compiled ramp and anti-windup give the numpy expressions they replace bit for bit
+    (the trials' rows do not move), on indices out of order, in place, and nowhere else."""
+    ctrl, target, step = rng.normal(size=9), rng.normal(size=4), rng.uniform(0.0, 0.5, 4)
+    actuators = np.array([7, 2, 5, 0])
+    expected = ctrl.copy()
+    expected[actuators] = ctrl[actuators] + np.minimum(np.maximum(target - ctrl[actuators], -step), step)
+    ramp_references(ctrl, actuators, target, step)
+    assert np.array_equal(ctrl, expected)
+    act, qpos = rng.normal(size=6), rng.normal(size=8)
+    activations, joints = np.array([4, 1, 3]), np.array([0, 6, 2])
+    expected = act.copy()
+    expected[activations] = np.minimum(np.maximum(act[activations], qpos[joints] - 0.05), qpos[joints] + 0.05)
+    clamp_references(act, activations, qpos, joints, 0.05)
+    assert np.array_equal(act, expected)
