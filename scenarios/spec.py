@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams, SequenceParams
-from fingerflow.robots.load import load_spec
+from fingerflow.robots.load import available, load_spec
 from fingerflow.robots.scene import GraspObject
 from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec
 from fingerflow.scenarios.task import TASKS, task_for
@@ -178,9 +178,6 @@ def scenario_from_dict(data: Any, base: Path, name: str = "scenario") -> Scenari
     return scenario
 
 
-ROBOTS = ("neodavid", "allegro_xarm7")
-
-
 def _object(raw: Any, kind: str) -> GraspObject:
     """The ``object`` mapping over the kind's defaults, over the paper's bottle."""
     o = Fields(raw, "object")
@@ -249,7 +246,7 @@ def _robot(raw: Any) -> RobotSpec:
     arm_tracking: servo | exact}`` (locked arm joints made active, see
     :meth:`RobotSpec.with_unlocked`; what carries the hand, see ``PlantSettings``)."""
     f = Fields(raw if isinstance(raw, dict) else {"name": raw}, "robot")
-    robot = load_spec(f.text("name", ROBOTS))
+    robot = load_spec(f.text("name", available()))  # every folder under robots/ with a robot.yaml
     unlock = f.raw("unlock", [])
     mount = f.text("mount", MOUNTS, robot.plant.mount)
     tracking = f.text("arm_tracking", ARM_TRACKING, robot.plant.arm_tracking)

@@ -198,7 +198,10 @@ def test_an_unlocked_wrist_gives_a_seven_joint_arm_that_runs(tmp_path: Path) -> 
     assert row["start_x"] == run_trial(locked, 0)["start_x"]  # the same start for both arms
     with pytest.raises(ConfigError, match=r"robot.unlock: 'elbow' is not a locked arm joint of neodavid"):
         scenario_from_dict({"kind": "roly_poly", "robot": {"name": "neodavid", "unlock": ["elbow"]}}, tmp_path)
-    with pytest.raises(ConfigError, match=r"robot.name: must be one of"):
+    from fingerflow.robots.load import available
+
+    names = ", ".join(repr(n) for n in available())  # every robot folder, none listed twice
+    with pytest.raises(ConfigError, match=rf"robot.name: must be one of \[{names}\], got 'nao'"):
         scenario_from_dict({"kind": "roly_poly", "robot": "nao"}, tmp_path)
 
 
