@@ -26,7 +26,7 @@ should keep it well above 0 as well as the limits' margin.
 The pose's spin about the palm normal moves where that border lies: the cage rule
 (:mod:`fingerflow.cage`) admits a range of spins for an object, and :func:`choose_grasp_spin`
 takes from it the one the arm holds best over the places a scenario puts the object
-(:class:`SpinReach`; ``fingerflow pose SCENARIO --choose``).
+(:class:`SpinReach`; ``fingerflow pose SCENARIO``).
 """
 
 from __future__ import annotations
@@ -165,13 +165,9 @@ class SpinReach:
 
     spin_deg: float  # θ [deg], a turn of the scenario's own ᴴR_d
     cage_clearance: float
+    admissible: bool  # the object fits the cage at this pose (the cage rule's CageFit.passed)
     reached: float  # the share of the places at which the arm holds the pose within its limits
     conditioning: float  # the median over the places of the task's conditioning (0 where not held)
-
-    @property
-    def admissible(self) -> bool:
-        """Whether the object fits the cage at this pose (the cage rule)."""
-        return self.cage_clearance >= 1.0
 
 
 def spin_reach(
@@ -192,13 +188,13 @@ def spin_reach(
     out = []
     for spin in spins_deg:
         rotation = spun(params.desired_rotation, spin)
-        clearance = cage_fit(ff, rotation, params.object_half_length, spin).clearance
+        fit = cage_fit(ff, rotation, params.object_half_length, spin)
         reached, conditioning = 0.0, 0.0
-        if clearance >= 1.0:
+        if fit.passed:
             found = [grasp_posture(robot, c, up, attractor, rotation, starts) for c in centres]
             reached = sum(f is not None for f in found) / len(found)
             conditioning = float(np.median([0.0 if f is None else f.conditioning for f in found]))
-        out.append(SpinReach(float(spin), clearance, reached, conditioning))
+        out.append(SpinReach(float(spin), fit.clearance, fit.passed, reached, conditioning))
     return out
 
 

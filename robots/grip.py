@@ -184,7 +184,8 @@ def choose_power_grasp_depth(
     contacts come and go, so a grasp that engages exactly ``n_c`` joints at ``x*`` is confirmed
     only by luck (the 5 cm bottle at depth 0 engages 6: Table 3's small cells timed out at
     ``x*``). Every step deeper takes the fingers further out of the hull as they close (the
-    paper's rule that the hull covers the fingers; `fingerflow grip ... --coverage`), and the
+    paper's rule that the hull covers the fingers; `fingerflow grip SCENARIO --choose` prints
+    each depth's `hull_coverage_closed`), and the
     approach pays for it: on the 6 cm roly-poly the fitted grasp engages 8 and the floating hand
     held 99 of 100 with it, 92 with 0.1 rad more (0.13.0's margin of ``n_c``; docs/results.md).
     ``2`` is the margin of that grasp; a margin of 1 is not measured."""

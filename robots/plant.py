@@ -80,7 +80,6 @@ class Plant:
         self._active_actuators = np.asarray(self.index.arm_actuators[: self._n_active])
         self._locked_actuators = np.asarray(self.index.arm_actuators[self._n_active :])
         self._arm_qpos = self.index.qpos[: self._n_arm]
-        self._finger_actuators = np.ascontiguousarray(self.index.finger_actuators)
         active = self.model.dof_jntid[self._arm_dofs[: self._n_active]]
         self._active_range = self.model.jnt_range[active].T.copy()  # (2, n_active) [rad]
         free = self.index.hand_free
@@ -217,7 +216,9 @@ class Plant:
     def _ramp_fingers(self) -> None:
         """One timestep of the finger servos' references toward ``_finger_target`` [rad], each
         at most its joint's velocity limit [rad/s] times the timestep."""
-        plant_kernel.ramp_references(self.data.ctrl, self._finger_actuators, self._finger_target, self._finger_step)
+        plant_kernel.ramp_references(
+            self.data.ctrl, self.index.finger_actuators, self._finger_target, self._finger_step
+        )
 
     def physics(self, steps: int = 1) -> None:
         """``steps`` timesteps of MuJoCo under the controls as they are (``mj_step``)."""

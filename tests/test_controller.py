@@ -34,6 +34,9 @@ def test_the_desired_rotation_is_spun_about_the_palm_normal(tmp_path: Path) -> N
     assert np.array_equal(spun(paper, 0.0), paper)
     assert np.allclose(spun(spun(paper, 25.0), -25.0), paper)
     assert np.allclose(axis_angle(np.array([0, 0, 1.0]), 0.0), np.eye(3))
+    path.write_text("desired_rotation: {spin_deg: forty}\n")
+    with pytest.raises(ConfigError, match=r"desired_rotation.spin_deg: .*'forty'"):
+        FingerFlow.from_yaml(path)
 
 
 def test_step_returns_immutable_references(ff: FingerFlow) -> None:
