@@ -214,6 +214,8 @@ class DifferentialIK(ArmIK):
         k = 0 if self.clearance is None else self.clearance.k
         self._qp: QPSolver = make_solver(self.params.solver, n + 1, 3, k)
         self._soft: QPSolver = make_solver(self.params.solver, n, 0, k)
+        self._compiled = self._qp.name == "active_set"  # ours: the tick's QP solved inside the compiled kernel
+        self._solution = np.zeros(n + 1)
         self._no_rows, self._no_values = np.zeros((0, n)), np.zeros(0)
         self._g, self._h = np.zeros((k, n + 1)), np.full(k, np.inf)  # the body's rows in [q̇; s]
         self._reg2 = 2.0 * (p.posture_weight + p.damping) * np.eye(n)
@@ -229,6 +231,7 @@ class DifferentialIK(ArmIK):
         self._none = np.zeros(0)  # no point, no free axis
         self._lower = np.zeros(n + 1)  # s ∈ [0, 1]
         self._upper = np.ones(n + 1)
+        self._lower_q, self._upper_q = self._lower[:n], self._upper[:n]  # the joints' box: views, refilled each tick
         self._rows = np.zeros((3, n + 1))
         self._zero3 = np.zeros(3)
         self._box = limit_box(self.arm, p)
@@ -274,6 +277,22 @@ class DifferentialIK(ArmIK):
             except ValueError:
                 return self._bad_input()
         hess, grad, rows, lower_s, upper_s = self._hess, self._grad, self._rows, self._lower, self._upper
+        lower, upper = self._lower_q, self._upper_q
+        if self.clearance is not None:
+            self.clearance.rows(self.arm.model_configuration(q), self._g[:, :n], self._h)
+        if self._compiled:  # prepare, QP and finish in one compiled call
+            status, solved, scale, code, jac, twist = ik_kernel.prepare_solve_finish(
+                q, twist, self._none if point is None else point, self._none if free_axis is None else free_axis,
+                self.arm.jacobian(q), self._box, self._weights, self._reg2, self._two_pull, hess, grad, rows, lower_s,
+                upper_s, self._g, self._h, self._solution,
+            )  # fmt: skip
+            if status == 1:
+                return self._bad_input()
+            if status == 0 and code >= 0 and scale >= self.params.scale_min:  # every tick's case: done
+                mode = _MODES[code]
+                self.counts[mode] += 1
+                return IKResult(solved, mode, scale, jac, twist)
+            return self._slide_or_fall_back(q, jac, twist, solved if status == 0 and code >= 0 else None, scale, code)
         status, jac, twist = ik_kernel.prepare(
             q, twist, self._none if point is None else point, self._none if free_axis is None else free_axis,
             self.arm.jacobian(q), self._box, self._weights, self._reg2, self._two_pull, hess, grad, rows, lower_s,
@@ -281,22 +300,31 @@ class DifferentialIK(ArmIK):
         )  # fmt: skip
         if status:
             return self._bad_input()
-        j_v, v = jac[:3], twist[:3]
-        lower, upper = lower_s[:n], upper_s[:n]
-        g, h = self._g, self._h
-        if self.clearance is not None:
-            self.clearance.rows(self.arm.model_configuration(q), g[:, :n], h)
-        velocity, scale, mode = None, float("nan"), "fallback"
         x = self._qp.solve(self._main)
+        velocity, scale, code = None, float("nan"), -1
         if x is not None and x.shape == (n + 1,):
             solved, scale, code = ik_kernel.finish(x, jac, twist, self._qp.exact, lower, upper)
             if code >= 0:
-                velocity, mode = solved, _MODES[code]
+                velocity = solved
                 if scale >= self.params.scale_min:  # every tick's case: done
+                    mode = _MODES[code]
                     self.counts[mode] += 1
                     return IKResult(velocity, mode, scale, jac, twist)
+        return self._slide_or_fall_back(q, jac, twist, velocity, scale, code)
+
+    def _slide_or_fall_back(
+        self, q: FloatArray, jac: FloatArray, twist: FloatArray, velocity: FloatArray | None, scale: float, code: int
+    ) -> IKResult:
+        """The rare ticks: the main QP's ``velocity`` (mode ``code``) moves less than ``s_min`` of
+        the flow (or there is none): the soft QP if it makes more progress, else the damped least
+        squares fallback (module docstring)."""
+        n = self.n
+        hess, grad = self._hess, self._grad
+        lower, upper = self._lower_q, self._upper_q
+        mode = _MODES[code] if velocity is not None else "fallback"
         if scale < self.params.scale_min or velocity is None:
             # the flow's direction is (nearly) blocked: slide along the limits instead
+            j_v, v = jac[:3], twist[:3]
             soft_hess = hess[:n, :n] + (2.0 * TRANSLATION_WEIGHT) * (j_v.T @ j_v)
             soft_grad = grad[:n] - (2.0 * TRANSLATION_WEIGHT) * (j_v.T @ v)
             self._slide.P, self._slide.c = soft_hess, soft_grad

@@ -1,5 +1,5 @@
 # Differential IK of the hand twist (ours; the paper maps with Eq. (22)). Units: s, m, rad.
-solver: daqp               # daqp | osqp (own APIs, the fast paths) | qpsolvers:<name> (see qp.py)
+solver: active_set         # active_set (ours, compiled) | daqp | osqp (their own APIs) | qpsolvers:<name> (see qp.py)
 orientation_weight: 1.0    # w_r on |J_ω q̇ - ω|^2 [1/(rad/s)^2]
 scale_weight: 1.0e4        # w_s: s^2 - w_s s pulls s, the share of the translation's speed (its direction is exact), toward w_s/2 [1]
 free_axis_weight: 0.0      # w_a: share of w_r on the rotation about a free axis (a cylinder's) [1]

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from fingerflow.controllers import active_set
 
 from fingerflow._checks import FloatArray
 from fingerflow._jit import jit
@@ -88,16 +89,25 @@ def prepare(
         t[1] += w3 * x1 - w1 * x3
         t[2] += w1 * x2 - w2 * x1
     j_w = jac[3:].copy()
-    w = t[3:].copy()
+    w0, w1, w2 = t[3], t[4], t[5]
     if axis.shape[0] == 3:  # |W e|² with W = I - (1 - √w_a) a aᵀ: J_ω and ω through W
         size = math.sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2])
         if size > 0.0 and math.isfinite(size):
-            a = axis / size
-            j_w -= spin_cut * np.outer(a, a @ j_w)
-            w -= spin_cut * (a[0] * w[0] + a[1] * w[1] + a[2] * w[2]) * a
-    hess[:n, :n] = two_wr * (j_w.T @ j_w) + reg2
-    qc = np.minimum(np.maximum(q, -MAX_JOINT), MAX_JOINT)
-    grad[:n] = two_rate * qc - (two_wr * (j_w.T @ w) + two_pull)
+            a0, a1, a2 = axis[0] / size, axis[1] / size, axis[2] / size
+            for j in range(n):
+                along = spin_cut * (a0 * j_w[0, j] + a1 * j_w[1, j] + a2 * j_w[2, j])
+                j_w[0, j] -= along * a0
+                j_w[1, j] -= along * a1
+                j_w[2, j] -= along * a2
+            along = spin_cut * (a0 * w0 + a1 * w1 + a2 * w2)
+            w0, w1, w2 = w0 - along * a0, w1 - along * a1, w2 - along * a2
+    for i in range(n):  # P = 2 w_r J̃_ωᵀ J̃_ω + 2 (w_p + λ) I,  c = 2 w_p K_p q - 2 w_r J̃_ωᵀ ω̃ - 2 w_p K_p q_pref
+        for j in range(i, n):
+            value = two_wr * (j_w[0, i] * j_w[0, j] + j_w[1, i] * j_w[1, j] + j_w[2, i] * j_w[2, j]) + reg2[i, j]
+            hess[i, j] = value
+            hess[j, i] = value
+        qc = min(max(q[i], -MAX_JOINT), MAX_JOINT)
+        grad[i] = two_rate * qc - (two_wr * (j_w[0, i] * w0 + j_w[1, i] * w1 + j_w[2, i] * w2) + two_pull[i])
     rows[:, :n] = jac[:3]
     rows[0, n], rows[1, n], rows[2, n] = -t[0], -t[1], -t[2]
     joint_box(q, box, rate, lower, upper)
@@ -163,3 +173,40 @@ def finish(
     for j in range(n):  # solver tolerances never cross a limit
         velocity[j] = min(max(velocity[j], lower[j]), upper[j])
     return velocity, scale, mode
+
+
+@jit
+def prepare_solve_finish(
+    q: FloatArray,
+    twist: FloatArray,
+    point: FloatArray,
+    axis: FloatArray,
+    jacobian: FloatArray,
+    box: FloatArray,
+    weights: FloatArray,
+    reg2: FloatArray,
+    two_pull: FloatArray,
+    hess: FloatArray,
+    grad: FloatArray,
+    rows: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+    G: FloatArray,
+    h: FloatArray,
+    solution: FloatArray,
+) -> tuple[int, FloatArray, float, int, FloatArray, FloatArray]:
+    """:func:`prepare`, the QP by :func:`fingerflow.controllers.active_set.solve_qp` (into
+    ``solution``) and :func:`finish`, in one call: the IK's tick with the compiled solver.
+    Returns ``(status, q̇, s, mode, J, χ)``: status 1 if an input is not finite, 2 if the QP
+    failed (``q̇``, ``s``, ``mode`` then meaningless), else 0."""
+    n = q.shape[0]
+    status, jac, t = prepare(
+        q, twist, point, axis, jacobian, box, weights, reg2, two_pull, hess, grad, rows, lower, upper
+    )
+    if status:
+        return status, solution[:n], math.nan, -1, jac, t
+    code, _ = active_set.solve_qp(hess, grad, rows, np.zeros(3), G, h, lower, upper, solution)
+    if code != active_set.SOLVED:
+        return 2, solution[:n], math.nan, -1, jac, t
+    velocity, scale, mode = finish(solution, jac, t, True, lower[:n], upper[:n])
+    return 0, velocity, scale, mode, jac, t

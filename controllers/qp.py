@@ -4,6 +4,9 @@
   only updated (values of ``P``, ``A``, ``c``, bounds) and warm-started each tick;
 * ``daqp``: DAQP (dual active set) through its own API, with simple bounds and equalities
   passed as such;
+* ``active_set``: ours, a primal active-set method compiled with the method's kernels
+  (:mod:`fingerflow.controllers.active_set`), for the QPs at which ``x = 0`` is feasible (the
+  IK's): no Python between the QP's arrays and its solution;
 * ``qpsolvers:<name>``: any solver ``qpsolvers`` offers (``qpsolvers:quadprog``, ...),
   which rebuilds its problem every call.
 
@@ -23,6 +26,7 @@ import numpy as np
 import osqp
 import qpsolvers
 import scipy.sparse as sp
+from fingerflow.controllers import active_set
 from qpsolvers.warnings import SparseConversionWarning
 
 from fingerflow._checks import FloatArray
@@ -145,6 +149,24 @@ class DaqpSolver:
         return None
 
 
+class ActiveSetSolver:
+    """:func:`fingerflow.controllers.active_set.solve_qp` (its module docstring): the problem
+    must be feasible at ``x = 0`` (else ``None``), as the IK's QPs are."""
+
+    name = "active_set"
+    exact = True
+
+    def __init__(self, n: int, m: int, k: int = 0) -> None:
+        self.n, self.m, self.k = n, m, k
+        self._x = np.zeros(n)
+
+    def solve(self, qp: QP) -> FloatArray | None:
+        status, _ = active_set.solve_qp(qp.P, qp.c, qp.A, qp.b, qp.G, qp.h, qp.lb, qp.ub, self._x)
+        if status != active_set.SOLVED:
+            return None
+        return self._x.copy()
+
+
 class QpsolversSolver:
     """Any solver of ``qpsolvers`` by name (``quadprog``, ``proxqp``, ``clarabel``, ``daqp``, ...)."""
 
@@ -180,7 +202,7 @@ class QpsolversSolver:
         return out
 
 
-SOLVERS = ("daqp", "osqp", *(f"qpsolvers:{name}" for name in sorted(qpsolvers.available_solvers)))
+SOLVERS = ("daqp", "osqp", "active_set", *(f"qpsolvers:{name}" for name in sorted(qpsolvers.available_solvers)))
 
 
 def make_solver(name: str, n: int, m: int, k: int = 0) -> QPSolver:
@@ -190,6 +212,8 @@ def make_solver(name: str, n: int, m: int, k: int = 0) -> QPSolver:
         return OsqpSolver(n, m, k)
     if name == "daqp":
         return DaqpSolver(n, m, k)
+    if name == "active_set":
+        return ActiveSetSolver(n, m, k)
     if name.startswith("qpsolvers:"):
         return QpsolversSolver(name.removeprefix("qpsolvers:"))
     raise ValueError(f"QP solver {name!r} is unknown; known: {', '.join(SOLVERS)}")

@@ -14,7 +14,7 @@ def test_defaults_are_the_papers() -> None:
     assert seq.torque_min == 0.1 and seq.joints_min == 6 and seq.hold_time == 1.0  # Sec. 6, Table D.10
     assert np.allclose(np.rad2deg(seq.pour_posture), [25, 40, -10, 70, -60])
     assert np.allclose(np.rad2deg(seq.place_posture), [25, 40, -10, 70, 40])
-    assert IKParams.default().solver == "daqp"
+    assert IKParams.default().solver == "active_set"
 
 
 def test_bad_fields_are_named() -> None:

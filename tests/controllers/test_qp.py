@@ -4,6 +4,10 @@ import numpy as np
 import pytest
 from fingerflow.controllers.qp import QP, SOLVERS, make_solver
 
+# the solvers of any feasible QP; `active_set` takes those feasible at x = 0 (the IK's), tested
+# on its own in test_active_set.py
+GENERAL = tuple(name for name in SOLVERS if name != "active_set")
+
 
 def _problem(rng: np.random.Generator, n: int = 6) -> tuple[np.ndarray, ...]:
     m = rng.normal(size=(n, n))
@@ -14,7 +18,7 @@ def _problem(rng: np.random.Generator, n: int = 6) -> tuple[np.ndarray, ...]:
     return P, c, A, b
 
 
-@pytest.mark.parametrize("name", SOLVERS)
+@pytest.mark.parametrize("name", GENERAL)
 def test_matches_the_kkt_solution_when_no_bound_is_active(name: str, rng: np.random.Generator) -> None:
     P, c, A, b = _problem(rng)
     n = len(c)
@@ -28,7 +32,7 @@ def test_matches_the_kkt_solution_when_no_bound_is_active(name: str, rng: np.ran
     assert np.allclose(x, expected, atol=tolerance * (1 + np.abs(expected).max()))
 
 
-@pytest.mark.parametrize("name", SOLVERS)
+@pytest.mark.parametrize("name", GENERAL)
 def test_bounds_hold_and_infeasible_is_none(name: str, rng: np.random.Generator) -> None:
     P, c, A, b = _problem(rng)
     n = len(c)
@@ -43,7 +47,7 @@ def test_bounds_hold_and_infeasible_is_none(name: str, rng: np.random.Generator)
     assert solver.solve(QP(P, c, A, np.full(3, 100.0), none, free, lb, ub)) is None
 
 
-@pytest.mark.parametrize("name", SOLVERS)
+@pytest.mark.parametrize("name", GENERAL)
 def test_inequality_rows_hold_and_free_rows_do_not_bind(name: str, rng: np.random.Generator) -> None:
     """``G x ≤ h``: a row the unconstrained solution violates becomes active (its value is
     ``h`` to the solver's tolerance and the objective rises); a row with ``h = +inf`` changes
