@@ -125,5 +125,6 @@ def bench_ik(robot_name: str = "neodavid", calls: int = 1000, repeats: int = 3, 
         "ik_alone_median_us": default - float(np.median(ff_only) * 1e6),
         "interleaved_control_step_median_us": float(np.median(mixed_control) * 1e6),
         "interleaved_pink_solve_ik_median_us": float(np.median(mixed_pink) * 1e6),
+        "interleaved_pink_over_control_step": float(np.median(mixed_pink) / np.median(mixed_control)),
         "per_solver": per_solver,
     }
