@@ -30,6 +30,9 @@ direction outright (``s`` near 0: the hand would stall against it); below ``s_mi
 also solves the *soft* QP, translation weighted ``w_t = 10³`` instead of exact, and takes it
 if it makes more progress along ``v`` (mode ``soft``: the hand slides along the limit). If
 the solver fails, the command is damped least squares scaled into the limits (``fallback``).
+The QP goes to the configured solver (:mod:`fingerflow.controllers.qp`); with the default,
+``active_set`` (ours), the tick's QP is set up, solved and read back in one compiled call
+(:func:`fingerflow.controllers.ik_kernel.prepare_solve_finish`).
 :meth:`DifferentialIK.solve` never raises: bad input (anything but finite real numbers of the
 right shape) gives a zero command (``bad_input``); finite inputs of any magnitude are scaled
 into ``ik_kernel.MAX_LINEAR``, ``MAX_ANGULAR``, ``MAX_POINT_DISTANCE`` first; the command always lies in
