@@ -22,6 +22,18 @@ def opposed(torques: FloatArray, thumb: np.ndarray, torque_min: float) -> bool:
     return bool(felt[thumb].any() and felt[~thumb].any())
 
 
+def touched(torques: FloatArray, torque_min: float) -> bool:
+    """A joint of any finger with ``|τ_ext| ≥ τ_min`` [N m]: the object is felt at all (the
+    hold's ``closing_hold_touch: any``); NaN never counts."""
+    return bool((np.abs(np.asarray(torques, dtype=np.float64)) >= torque_min).any())
+
+
+def felt(torques: FloatArray, thumb: np.ndarray, torque_min: float, touch: str) -> bool:
+    """What the closing hold holds ``ε`` on (``closing_hold_touch``): :func:`opposed` for
+    ``"opposition"``, :func:`touched` for ``"any"``."""
+    return opposed(torques, thumb, torque_min) if touch == "opposition" else touched(torques, torque_min)
+
+
 class GraspConfirmation:
     """Feed it ``update(t, τ_ext)`` every tick; it says when the grasp is confirmed."""
 

@@ -18,6 +18,7 @@ from fingerflow.transition import ETA_FORMS
 
 FINGERS = ("thumb", "index", "middle", "ring", "little")
 EXTENTS = ("point", "capsule")
+HOLD_TOUCHES = ("opposition", "any")
 DEFAULTS = DATA / "finger_flow.yaml"
 
 
@@ -71,6 +72,10 @@ class FingerFlowParams:
             fingers follow ``ε`` of Eq. (33) whether they feel the object or not.
         closing_hold_rate: ``ρ`` [1/s] at which held fingers close on toward the power grasp
             (``0``: they only keep their ``ε``).
+        closing_hold_touch: what the fingers must feel for the hold: ``"opposition"`` (the
+            thumb and another finger, :func:`fingerflow.controllers.grasp.opposed`) or
+            ``"any"`` (a joint of any finger, :func:`fingerflow.controllers.grasp.touched`);
+            the caller senses it (ours; docs/results.md, version 0.16.0).
         hand_cage, power_grasp: ``q_{f,o}``, ``q_{f,d}`` [rad] (Eq. (32)).
         compensate_rotation: send ``v = -f_t(x) - ω × x`` instead of ``-f_t(x)``, so the
             object's motion relative to the turning hand is ``f_t`` (ours; paper: false).
@@ -91,6 +96,7 @@ class FingerFlowParams:
     closing_time_constant: float
     closing_hold: float | None
     closing_hold_rate: float
+    closing_hold_touch: str
     hand_cage: FloatArray
     power_grasp: FloatArray
     compensate_rotation: bool
@@ -113,7 +119,11 @@ class FingerFlowParams:
             set_(self, name, check_number(name, getattr(self, name), minimum, exclusive))
         if self.closing_hold is not None:
             set_(self, "closing_hold", check_number("closing_hold", self.closing_hold, 0.0, False, maximum=1.0))
-        for name, choices in (("object_extent", EXTENTS), ("object_symmetry", SYMMETRIES)):
+        for name, choices in (
+            ("object_extent", EXTENTS),
+            ("object_symmetry", SYMMETRIES),
+            ("closing_hold_touch", HOLD_TOUCHES),
+        ):
             if getattr(self, name) not in choices:
                 raise ConfigError(f"{name}: must be one of {list(choices)}, got {getattr(self, name)!r}")
         if not isinstance(self.compensate_rotation, bool):
@@ -203,6 +213,7 @@ class FingerFlowParams:
             closing_time_constant=f.raw("closing_time_constant"),
             closing_hold=f.raw("closing_hold"),
             closing_hold_rate=f.raw("closing_hold_rate"),
+            closing_hold_touch=f.raw("closing_hold_touch"),
             hand_cage=_finger_vector(f, "hand_cage"),
             power_grasp=_finger_vector(f, "power_grasp"),
             compensate_rotation=f.raw("compensate_rotation"),

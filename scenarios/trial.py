@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 from fingerflow.controllers.baselines import PBVS, OpenLoopFF
-from fingerflow.controllers.grasp import opposed
+from fingerflow.controllers.grasp import felt
 from fingerflow.controllers.ik import DifferentialIK
 from fingerflow.controllers.sequence import Phase
 from fingerflow.robots.pinocchio_model import PinocchioRobot
@@ -103,8 +103,8 @@ class Trial:
             seen = self._camera @ estimate.pose
             x = hand[:3, :3].T @ (seen[:3, 3] - hand[:3, 3])
             out = self._control(t, hand, x, hand[:3, :3].T @ seen[:3, :3], q_fingers, estimate.velocity)
-            opposition = self._closing.hold is not None and opposed(
-                torques, self._thumb, self.scenario.sequence.torque_min
+            opposition = self._closing.hold is not None and felt(
+                torques, self._thumb, self.scenario.sequence.torque_min, self.ff.params.closing_hold_touch
             )
             closing = self._closing.update(out.closing, opposition)
             # the step's own targets wherever the filter leaves ε as it is (the paper's law: every tick)

@@ -20,6 +20,7 @@ finger_gain: [80.0, 1.0, 260.0]  # Q_f of Eq. (33) [1/m^2]
 closing_time_constant: 0.0       # τ_ε [s] of the low-pass on ε (ours; the paper: 0, Eq. (33) as it is)
 closing_hold: null               # ε_h: once ε reached it, ε does not fall while the thumb and a finger feel the object (ours; the paper: null)
 closing_hold_rate: 0.0           # ρ [1/s]: and rises at this rate toward the power grasp (ours)
+closing_hold_touch: opposition   # what the hold needs felt: opposition (the thumb and a finger) | any (a joint of any finger) (ours)
 hand_cage:                       # q_{f,o} [rad]
   thumb:  [-0.524, 0.524, 0.0, 0.0]
   index:  [0.0, 0.524, 0.0, 0.0]

@@ -2,7 +2,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fingerflow.controllers.grasp import GraspConfirmation, opposed
+from fingerflow.controllers.grasp import GraspConfirmation, felt, opposed, touched
 
 
 def test_needs_the_full_second_above_threshold_on_enough_joints() -> None:
@@ -65,3 +65,17 @@ def test_opposition_needs_the_thumb_and_another_finger() -> None:
     tau[2] = np.nan  # NaN never counts
     assert not opposed(tau, thumb, 0.1)
     assert not opposed(np.ones(20), np.zeros(20, dtype=bool), 0.1)  # a hand without a thumb
+
+
+def test_the_holds_touch_is_opposition_or_any_finger() -> None:
+    """``closing_hold_touch``: ``opposition`` needs the thumb and another finger, ``any`` one
+    joint of any finger at ``|τ_ext| ≥ τ_min``; NaN never counts for either."""
+    thumb = np.array([True] * 4 + [False] * 16)
+    tau = np.zeros(20)
+    assert not touched(tau, 0.1) and not felt(tau, thumb, 0.1, "any")
+    tau[2] = 0.1  # the thumb alone
+    assert touched(tau, 0.1) and felt(tau, thumb, 0.1, "any") and not felt(tau, thumb, 0.1, "opposition")
+    tau[2], tau[9] = np.nan, 0.3  # a finger alone, the thumb's reading NaN
+    assert felt(tau, thumb, 0.1, "any") and not felt(tau, thumb, 0.1, "opposition")
+    tau[9] = np.nan
+    assert not touched(tau, 0.1)
