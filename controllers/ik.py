@@ -283,36 +283,35 @@ class DifferentialIK(ArmIK):
         lower, upper = self._lower_q, self._upper_q
         if self.clearance is not None:
             self.clearance.rows(self.arm.model_configuration(q), self._g[:, :n], self._h)
+        velocity: FloatArray | None = None
         if self._compiled:  # prepare, QP and finish in one compiled call
             status, solved, scale, code, jac, twist = ik_kernel.prepare_solve_finish(
                 q, twist, self._none if point is None else point, self._none if free_axis is None else free_axis,
                 self.arm.jacobian(q), self._box, self._weights, self._reg2, self._two_pull, hess, grad, rows, lower_s,
-                upper_s, self._g, self._h, self._solution,
+                upper_s, self._zero3, self._g, self._h, self._solution,
             )  # fmt: skip
             if status == 1:
                 return self._bad_input()
-            if status == 0 and code >= 0 and scale >= self.params.scale_min:  # every tick's case: done
-                mode = _MODES[code]
-                self.counts[mode] += 1
-                return IKResult(solved, mode, scale, jac, twist)
-            return self._slide_or_fall_back(q, jac, twist, solved if status == 0 and code >= 0 else None, scale, code)
-        status, jac, twist = ik_kernel.prepare(
-            q, twist, self._none if point is None else point, self._none if free_axis is None else free_axis,
-            self.arm.jacobian(q), self._box, self._weights, self._reg2, self._two_pull, hess, grad, rows, lower_s,
-            upper_s,
-        )  # fmt: skip
-        if status:
-            return self._bad_input()
-        x = self._qp.solve(self._main)
-        velocity, scale, code = None, float("nan"), -1
-        if x is not None and x.shape == (n + 1,):
-            solved, scale, code = ik_kernel.finish(x, jac, twist, self._qp.exact, lower, upper)
-            if code >= 0:
+            if status == 0 and code >= 0:
                 velocity = solved
-                if scale >= self.params.scale_min:  # every tick's case: done
-                    mode = _MODES[code]
-                    self.counts[mode] += 1
-                    return IKResult(velocity, mode, scale, jac, twist)
+        else:
+            status, jac, twist = ik_kernel.prepare(
+                q, twist, self._none if point is None else point, self._none if free_axis is None else free_axis,
+                self.arm.jacobian(q), self._box, self._weights, self._reg2, self._two_pull, hess, grad, rows, lower_s,
+                upper_s,
+            )  # fmt: skip
+            if status:
+                return self._bad_input()
+            x = self._qp.solve(self._main)
+            scale, code = float("nan"), -1
+            if x is not None and x.shape == (n + 1,):
+                solved, scale, code = ik_kernel.finish(x, jac, twist, self._qp.exact, lower, upper)
+                if code >= 0:
+                    velocity = solved
+        if velocity is not None and scale >= self.params.scale_min:  # every tick's case: done
+            mode = _MODES[code]
+            self.counts[mode] += 1
+            return IKResult(velocity, mode, scale, jac, twist)
         return self._slide_or_fall_back(q, jac, twist, velocity, scale, code)
 
     def _slide_or_fall_back(

@@ -191,21 +191,23 @@ def prepare_solve_finish(
     rows: FloatArray,
     lower: FloatArray,
     upper: FloatArray,
+    zero: FloatArray,
     G: FloatArray,
     h: FloatArray,
     solution: FloatArray,
 ) -> tuple[int, FloatArray, float, int, FloatArray, FloatArray]:
     """:func:`prepare`, the QP by :func:`fingerflow.controllers.active_set.solve_qp` (into
-    ``solution``) and :func:`finish`, in one call: the IK's tick with the compiled solver.
-    Returns ``(status, q̇, s, mode, J, χ)``: status 1 if an input is not finite, 2 if the QP
-    failed (``q̇``, ``s``, ``mode`` then meaningless), else 0."""
+    ``solution``) and :func:`finish`, in one call: the IK's tick with the compiled solver
+    (``zero``: the translation rows' right-hand side, 3 zeros). Returns ``(status, q̇, s,
+    mode, J, χ)``: status 1 if an input is not finite, 2 if the QP failed (``q̇``, ``s``,
+    ``mode`` then meaningless), else 0."""
     n = q.shape[0]
     status, jac, t = prepare(
         q, twist, point, axis, jacobian, box, weights, reg2, two_pull, hess, grad, rows, lower, upper
     )
     if status:
         return status, solution[:n], math.nan, -1, jac, t
-    code, _ = active_set.solve_qp(hess, grad, rows, np.zeros(3), G, h, lower, upper, solution)
+    code, _ = active_set.solve_qp(hess, grad, rows, zero, G, h, lower, upper, solution)
     if code != active_set.SOLVED:
         return 2, solution[:n], math.nan, -1, jac, t
     velocity, scale, mode = finish(solution, jac, t, True, lower[:n], upper[:n])
