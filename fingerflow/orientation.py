@@ -15,6 +15,32 @@ def co_stiffness(stiffness: FloatArray) -> FloatArray:
     return result
 
 
+ORIENTATION_SPEED_UP = 2.0
+"""How much faster than the translation the orientation must converge (ours: Sec. 4.3.2 asks
+"significantly faster" and gives no number; twice the translation's fastest rate)."""
+
+
+def orientation_rates(stiffness: FloatArray) -> FloatArray:
+    """The regulator's rates [1/s] about ``{H}``'s axes for a small error: Eq. (20) linearised.
+
+    For ``ᴴR_{o,d} = exp([θ]×)`` with small ``θ``, ``asym([θ]× G) = ½ [(tr(G) I - G) θ]×`` and
+    ``tr(G) I - G = K`` (``G = ½ tr(K) I - K``), so ``ω = ½ K θ``: the error about ``x_i``
+    decays at ``k_i / 2`` (time constant ``2 / k_i`` [s])."""
+    result: FloatArray = 0.5 * np.asarray(stiffness, dtype=float)
+    return result
+
+
+def orientation_speed_up(stiffness: FloatArray, gain: FloatArray) -> float:
+    """The slowest rate of the orientation (:func:`orientation_rates`) over the fastest of the
+    translation (``A = diag(a_1, a_1, a_3)`` of Eq. (10), rates ``a_i`` [1/s]).
+
+    Sec. 4.3.2: "The orientation regulation is designed to achieve significantly faster
+    convergence compared to the translational dynamic system", so that the circular section of
+    Assumption 1 holds for a cylinder as it comes in. The rule: at least
+    :data:`ORIENTATION_SPEED_UP`."""
+    return float(orientation_rates(stiffness).min() / np.max(gain))
+
+
 def nearest_rotation(matrix: FloatArray) -> FloatArray:
     """The rotation closest to ``matrix`` in the Frobenius norm (polar decomposition).
 

@@ -57,7 +57,8 @@ class FingerFlowParams:
             the palm normal ``x3`` (the grasp pose's rules, :mod:`fingerflow.cage`).
         stiffness: ``K = diag(k_1, k_2, k_3)`` [1/s] of the orientation regulator (Eq. (20)).
             Not in the paper; the default ``20`` makes orientation (rate ``k/2 = 10``) twice
-            as fast as translation (``a_1 = 5``), as Sec. 4.3.2 asks.
+            as fast as translation (``a_1 = 5``), as Sec. 4.3.2 asks (the rule's check:
+            :func:`fingerflow.orientation.orientation_speed_up`).
         object_symmetry: ``"none"`` (the paper: Eq. (20) turns the object to ``ᴴR_d``
             exactly) or ``"axis"`` (ours: the object is symmetric about its own ``z`` axis, a
             cylinder, so ``ᴴR_d`` is taken up to a spin about that axis, the one nearest the

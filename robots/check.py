@@ -9,6 +9,8 @@
 * The closing rule (``fingerflow.closing``): with the robot's ``Q_f``, the object is caged
   before the fingers close, hull and real fingers alike
   (``robots.finger_clearance``), from every start of the ``verify`` sweep.
+* The orientation rule (Sec. 4.3.2, ``fingerflow.orientation.orientation_speed_up``): the
+  robot's ``K`` turns the object at least twice as fast as ``A`` moves it.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from fingerflow.robots.spec import RobotSpec
 from fingerflow._checks import FloatArray
 from fingerflow.closing import closing_check, closing_starts
 from fingerflow.controller import FingerFlow
+from fingerflow.orientation import ORIENTATION_SPEED_UP, orientation_speed_up
 
 
 def rotation_angle(a: FloatArray, b: FloatArray) -> float:
@@ -165,4 +168,16 @@ def closing_rule(spec: RobotSpec, starts: int, seed: int) -> dict[str, Any]:
         "closing_entered_before_caged": report.entered,
         "closing_touched_before_caged": report.touched,
         "closing_passed": report.passed,
+    }
+
+
+def orientation_rule(spec: RobotSpec) -> dict[str, Any]:
+    """The orientation rule with the robot's own Finger Flow parameters: the regulator's slowest
+    rate ``k_i / 2`` over the flow's fastest ``a_i`` (Sec. 4.3.2: "significantly faster")."""
+    p = spec.finger_flow
+    ratio = orientation_speed_up(p.stiffness, np.array([p.flow.a1, p.flow.a1, p.flow.a3]))
+    return {
+        "orientation_stiffness": p.stiffness.tolist(),
+        "orientation_speed_up": ratio,
+        "orientation_passed": ratio >= ORIENTATION_SPEED_UP,
     }

@@ -15,7 +15,7 @@ from fingerflow.controller import FingerFlow
 
 
 def cmd_check(args: argparse.Namespace) -> dict[str, Any]:
-    from fingerflow.robots.check import closing_rule, hull_coverage, kinematics
+    from fingerflow.robots.check import closing_rule, hull_coverage, kinematics, orientation_rule
 
     spec = load_spec(args.name)
     seed = int(np.random.SeedSequence().generate_state(1)[0]) if args.seed is None else args.seed
@@ -24,6 +24,7 @@ def cmd_check(args: argparse.Namespace) -> dict[str, Any]:
     figures.update(kinematics(spec, args.configurations, np.random.default_rng([seed, 0])))
     figures.update(hull_coverage(spec, np.random.default_rng([seed, 1]), between=args.between))
     figures.update(closing_rule(spec, args.starts, seed))
+    figures.update(orientation_rule(spec))
     return figures
 
 
@@ -79,7 +80,7 @@ def register(sub: Any, bench: Any) -> None:
     p = add_command(
         group,
         "check",
-        "kinematics of the three loaders, the hull's coverage, the closing rule",
+        "kinematics of the three loaders, the hull's coverage, the closing and orientation rules",
         cmd_check,
         params=False,
     )

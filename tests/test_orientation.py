@@ -4,13 +4,16 @@ import numpy as np
 
 from fingerflow.kinematic import exp_so3, random_rotation
 from fingerflow.orientation import (
+    ORIENTATION_SPEED_UP,
     co_stiffness,
     nearest_desired_rotation,
     nearest_rotation,
+    orientation_rates,
     orientation_regulator,
+    orientation_speed_up,
     rotation_vector,
 )
-from fingerflow.params import axis_angle
+from fingerflow.params import FingerFlowParams, axis_angle
 
 
 def test_co_stiffness() -> None:
@@ -27,6 +30,34 @@ def test_isotropic_regulator_is_half_k_sin_theta_about_the_error_axis(rng: np.ra
         current = axis_angle(axis, theta) @ desired
         omega = orientation_regulator(current, desired, g)
         assert np.allclose(omega, 10.0 * np.sin(theta) * axis)
+
+
+def test_the_rates_are_the_regulators_derivative_at_the_goal(rng: np.random.Generator) -> None:
+    """``ω = ½ K θ`` to first order: the central difference of Eq. (20) in the error's
+    rotation vector, at random goals, for an anisotropic ``K``."""
+    stiffness = np.array([20.0, 15.0, 25.0])
+    g = co_stiffness(stiffness)
+    h = 1e-6
+    for _ in range(5):
+        desired = random_rotation(rng)
+        jacobian = np.empty((3, 3))
+        for i in range(3):
+            step = np.zeros(3)
+            step[i] = h
+            plus = orientation_regulator(exp_so3(step) @ desired, desired, g)
+            minus = orientation_regulator(exp_so3(-step) @ desired, desired, g)
+            jacobian[:, i] = (plus - minus) / (2.0 * h)
+        assert np.allclose(jacobian, np.diag(orientation_rates(stiffness)), atol=1e-6)
+
+
+def test_the_orientation_rule_of_sec_4_3_2() -> None:
+    """The core's default ``K`` turns twice as fast as Table D.9's ``A`` moves; 0.16.0's
+    neoDavid ``K`` = 5 /s (rate 2.5 /s) was slower than the translation and fails."""
+    paper = FingerFlowParams.default()
+    gain = np.array([paper.flow.a1, paper.flow.a1, paper.flow.a3])
+    assert orientation_speed_up(paper.stiffness, gain) == ORIENTATION_SPEED_UP == 2.0
+    assert orientation_speed_up(np.full(3, 5.0), gain) == 0.5
+    assert orientation_speed_up(np.array([40.0, 20.0, 40.0]), gain) == 2.0  # the slowest axis counts
 
 
 def test_regulator_converges_under_the_hand_kinematics(rng: np.random.Generator) -> None:

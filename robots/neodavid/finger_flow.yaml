@@ -62,11 +62,13 @@ object_extent: capsule
 # - a cylinder's spin about its own axis is free (Assumption 1): the regulator turns only its
 #   axis, and the arm's IK leaves the spin to the 5 joints (controllers/ik.py).
 object_symmetry: axis
-# - K of Eq. (20) (not in the paper): 5 /s instead of the core's 20 /s. With 5 joints every turn
-#   of the axis moves all of them, and at 20 /s the regulator (time constant 2/K = 0.1 s) chases
-#   the roly-poly's rocking; at 5 /s (0.4 s) the hand follows its mean axis while the
-#   translation, first in the IK, keeps its speed (docs/results.md, the arm's ladder).
-stiffness: [5.0, 5.0, 5.0]
+# - K of Eq. (20) (not in the paper) is the core's 20 /s, chosen by Sec. 4.3.2's rule: the
+#   orientation converges "significantly faster" than the translation (rate k/2 = 10 /s,
+#   twice A's fastest a_1 = 5 /s; `fingerflow robot check neodavid`: orientation_speed_up).
+#   0.3.0 to 0.16.0 shipped 5 /s (rate 2.5 /s, slower than the translation), chosen on the arm
+#   when the regulator chased the roly-poly's rocking; the floating hand then reached a still
+#   roly-poly with its axis up to 60 deg off, and the index knocked the bottle's end (issue 13:
+#   still object 95 grasped at 5 /s, 100 at 20 /s, same 100 starts; docs/results.md, 0.17.0).
 # Where lag or a push puts the object's centre inside the hull, slide along it instead of
 # stopping (the paper's law stops there, Sec. 6.4.3).
 inside: slide

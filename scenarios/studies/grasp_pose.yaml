@@ -70,7 +70,7 @@ cells:
       <<: *fingers
       setup: {initial_speed: [0.0, 0.0]}
     hull: {inflation: 1.0}
-  shipped:  # finger_rule with the cylinder's spin free and K = 5 /s: the shipped parameters
+  shipped:  # finger_rule with the cylinder's spin free: the shipped parameters (K = 20 /s, above)
     overrides:
       controller:
         finger_flow:
@@ -78,5 +78,4 @@ cells:
           finger_gain: [2560.0, 2560.0, 1040.0]
           object_extent: capsule
           object_symmetry: axis
-          stiffness: [5.0, 5.0, 5.0]
     hull: {inflation: 1.0}

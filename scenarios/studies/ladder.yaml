@@ -4,7 +4,7 @@
 # perception, then the arm's servo tracking, then the arm itself, then the object's motion.
 # Compare the rungs' paired outcomes (McNemar, in study.json) to locate a loss. Every rung runs
 # the shipped parameters (robots/neodavid/finger_flow.yaml: the grasp pose's, closing and
-# clearance rules, the capsule object, the cylinder's spin free, K = 5 /s).
+# clearance rules, the capsule object, the cylinder's spin free, K = 20 /s).
 title: "Ladder: the layers between Finger Flow and a grasp, removed one at a time"
 scenario: roly_poly
 trials: 100

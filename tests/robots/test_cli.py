@@ -17,6 +17,8 @@ def test_robot_check_prints_the_figures_as_json(capsys: pytest.CaptureFixture[st
     assert figures["closing_finger_gain"] == [2560.0, 2560.0, 1040.0] and figures["closing_starts"] == 4
     assert isinstance(figures["closing_passed"], bool) and 0 <= figures["closing_reached"] <= 4
     assert 0 <= figures["closing_touched_before_caged"] <= 4
+    assert figures["orientation_stiffness"] == [20.0, 20.0, 20.0]
+    assert figures["orientation_speed_up"] == 2.0 and figures["orientation_passed"] is True
 
 
 def test_robot_bench_and_list(capsys: pytest.CaptureFixture[str]) -> None:
