@@ -43,8 +43,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -60,9 +59,8 @@ TRANSLATION_WEIGHT = 1e3  # w_t of the soft QP
 _MODES = {ik_kernel.EXACT: "exact", ik_kernel.LIMITED: "limited", ik_kernel.SCALED: "scaled"}
 
 
-@dataclass(frozen=True)
-class IKResult:
-    """One IK command.
+class IKResult(NamedTuple):
+    """One IK command (a named tuple: cheap to build every tick).
 
     Attributes:
         velocity: ``q̇`` of the active joints [rad/s].
