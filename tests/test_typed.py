@@ -41,7 +41,8 @@ def test_a_downstream_mypy_sees_the_types_of_step_and_solve(tmp_path: Path) -> N
     (tmp_path / "use.py").write_text(DOWNSTREAM)
     report = _mypy(tmp_path, site)
     assert 'Revealed type is "numpy.ndarray[' in report, report
-    assert "-> fingerflow.controllers.ik.IKResult" in report, report
+    # IKResult is a named tuple: mypy reveals its fields' tuple with the class as the fallback
+    assert "fallback=fingerflow.controllers.ik.IKResult]" in report, report
     assert 'Incompatible types in assignment (expression has type "ndarray[' in report, report
     (site / "fingerflow" / "py.typed").unlink()  # without the marker a downstream mypy sees Any
     assert "missing library stubs or py.typed marker" in _mypy(tmp_path, site)
