@@ -30,7 +30,7 @@ class PBVS:
     def __init__(self, ff: FingerFlow) -> None:
         self.ff = ff
         p = ff.params.flow
-        self._gain = np.array([p.a1, p.a1, p.a3])
+        self._gain = p.gain
         self._target = np.array([0.0, 0.0, p.attractor_height])
 
     def step(

@@ -104,6 +104,11 @@ class FlowParams:
     barrier: float
     inside: str
 
+    @property
+    def gain(self) -> FloatArray:
+        """``diag(A) = (a1, a1, a3)`` [1/s] of Eq. (10): the translation's rates."""
+        return np.array([self.a1, self.a1, self.a3])
+
     def __post_init__(self) -> None:
         if not self.a1 >= self.a3 > 0.0:
             raise ValueError(f"gain: need a1 >= a3 > 0 (Eq. (4)), got a1={self.a1!r}, a3={self.a3!r}")

@@ -175,7 +175,7 @@ def orientation_rule(spec: RobotSpec) -> dict[str, Any]:
     """The orientation rule with the robot's own Finger Flow parameters: the regulator's slowest
     rate ``k_i / 2`` over the flow's fastest ``a_i`` (Sec. 4.3.2: "significantly faster")."""
     p = spec.finger_flow
-    ratio = orientation_speed_up(p.stiffness, np.array([p.flow.a1, p.flow.a1, p.flow.a3]))
+    ratio = orientation_speed_up(p.stiffness, p.flow.gain)
     return {
         "orientation_stiffness": p.stiffness.tolist(),
         "orientation_speed_up": ratio,

@@ -54,7 +54,7 @@ def test_the_orientation_rule_of_sec_4_3_2() -> None:
     """The core's default ``K`` turns twice as fast as Table D.9's ``A`` moves; 0.16.0's
     neoDavid ``K`` = 5 /s (rate 2.5 /s) was slower than the translation and fails."""
     paper = FingerFlowParams.default()
-    gain = np.array([paper.flow.a1, paper.flow.a1, paper.flow.a3])
+    gain = paper.flow.gain
     assert orientation_speed_up(paper.stiffness, gain) == ORIENTATION_SPEED_UP == 2.0
     assert orientation_speed_up(np.full(3, 5.0), gain) == 0.5
     assert orientation_speed_up(np.array([40.0, 20.0, 40.0]), gain) == 2.0  # the slowest axis counts
