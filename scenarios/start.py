@@ -126,6 +126,7 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
                 f"scenario {scenario.name!r}: setup.start_region 'cone' (D_0) lies above the palm: "
                 "set setup.side: palmar"
             )
+    requested = str(scenario.setup.get("side", "both"))
     while attempt < tries and misses < 100 * tries:
         q, side = _draw_posture(robot, scenario, rng, side_drawn, around_object=fixed is not None)
         direction = rng.normal(size=3)
@@ -133,7 +134,10 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
         if (direction[2] > 0) != (side == "palmar"):
             direction[2] = -direction[2]
         x_hand = attractor + direction * rng.uniform(*scenario.setup["start_distance"])
-        if not in_region(x_hand):
+        # the start's side is the palm plane's (x3 = 0, where the flow's palmar and dorsal
+        # parts meet), not x*'s: below x* but above the palm, the palm faces the object
+        side = "palmar" if x_hand[2] >= 0.0 else "dorsal"
+        if (requested != "both" and side != requested) or not in_region(x_hand):
             misses += 1
             continue
         attempt += 1
@@ -156,7 +160,7 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
         scene = Scene(table=placed.table, bottle=placed.bottle, **placed.scene_options)
         return Setup(q, scene, placed.side or side, placed.velocity, placed.pushes, placed.holder_path)
     if misses:
-        rejected["outside setup.start_region"] = misses
+        rejected["outside setup.start_region or on the other side of the palm plane than setup.side"] = misses
     why = "; ".join(f"{count} {reason}" for reason, count in rejected.most_common())
     raise ValueError(
         f"scenario {scenario.name!r}, trial {trial}: found no start within the arm's reach, in view, clear "

@@ -259,6 +259,14 @@ def test_the_roly_poly_stands_at_one_place_and_the_hand_starts_around_it(tmp_pat
         assert setup.scene.table is not None and plant.data.geom_xpos[hand, 2].min() > setup.scene.table.height
         sides.add(setup.side)
     assert sides == {"palmar", "dorsal"}
+    # between the palm plane and x* the palm faces the object: those starts are palmar (Table 2's
+    # trials 15 and 40 of seed 0 start there), and a scenario asking for dorsal starts never
+    # draws one there
+    asked = scenario_from_dict({**load_mapping(SHIPPED["roly_poly"]), "setup": {"side": "dorsal"}}, tmp_path)
+    for k in (15, 40):
+        x = hand_start_x(draw_setup(scenario, k, robot), robot, scenario)
+        assert 0.0 <= x[2] < x_star[2] and draw_setup(scenario, k, robot).side == "palmar"
+        assert hand_start_x(draw_setup(asked, k, robot), robot, asked)[2] < 0.0
     far = scenario_from_dict({"kind": "roly_poly", "setup": {"object_centre": [1.2, -0.4, 1.2]}}, tmp_path)
     with pytest.raises(ValueError, match=r"setup.object_centre \[1.2, -0.4, 1.2\]: the arm cannot hold"):
         draw_setup(far, 0, robot)
