@@ -91,7 +91,6 @@ def test_a_robot_names_its_own_ik_parameters(tmp_path: Any) -> None:
     assert IKParams.for_robot(neodavid).scale_weight == 1.0
     assert IKParams.default().scale_weight == 1.0e4
     assert IKParams.for_robot(neodavid, {"scale_weight": 50.0}).scale_weight == 50.0
-    assert IKParams.for_robot(neodavid).orientation_weight == IKParams.default().orientation_weight
     assert load_spec("allegro_xarm7").ik_file is None
     assert IKParams.for_robot(load_spec("allegro_xarm7")) == IKParams.default()
     with pytest.raises(ConfigError, match=r"^controller.ik.scale_weight: must be > 0.0, got -1.0$"):
@@ -103,3 +102,19 @@ def test_a_robot_names_its_own_ik_parameters(tmp_path: Any) -> None:
     message = r"robot.ik: must name the robot's IK file \(over controllers/ik.yaml\), got 'missing.yaml'"
     with pytest.raises(ConfigError, match=message):
         load_spec(folder / "robot.yaml")
+
+
+# w_r (k/2)² [s²]: the weight the IK puts on an orientation error, 0.10.0's (w_r = 1, K = 5 /s)
+ORIENTATION_ERROR_WEIGHT = 6.25
+
+
+def test_neodavid_weighs_the_orientation_error_as_when_its_speed_share_was_chosen() -> None:
+    """ω = ½ K θ (Eq. (20) linearised), so the IK's w_r |J_ω q̇ - ω|² weighs an orientation error
+    θ by w_r (k/2)²: neoDavid's w_r keeps that at 0.10.0's 6.25 s² for its own K (a K changed
+    without its w_r fails here); the core keeps w_r = 1."""
+    from fingerflow.robots.load import load_spec
+
+    neodavid = load_spec("neodavid")
+    rate = float(np.min(neodavid.finger_flow.stiffness)) / 2.0
+    assert IKParams.for_robot(neodavid).orientation_weight * rate**2 == pytest.approx(ORIENTATION_ERROR_WEIGHT)
+    assert IKParams.default().orientation_weight == 1.0
