@@ -126,7 +126,7 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
                 f"scenario {scenario.name!r}: setup.start_region 'cone' (D_0) lies above the palm: "
                 "set setup.side: palmar"
             )
-    requested = str(scenario.setup.get("side", "both"))
+    requested = _requested_side(scenario)
     while attempt < tries and misses < 100 * tries:
         q, side = _draw_posture(robot, scenario, rng, side_drawn, around_object=fixed is not None)
         direction = rng.normal(size=3)
@@ -176,9 +176,14 @@ AROUND_OBJECT_SPREAD = 0.6
 START_MARGIN = 0.05  # [rad]
 
 
+def _requested_side(scenario: Scenario) -> str:
+    """``setup.side``: ``palmar``, ``dorsal`` or ``both``."""
+    return str(scenario.setup.get("side", "both"))
+
+
 def _draw_side(scenario: Scenario, rng: np.random.Generator) -> str:
     """The start side of ``setup.side``, drawn evenly for ``both``."""
-    side = str(scenario.setup.get("side", "both"))
+    side = _requested_side(scenario)
     if side == "both":
         side = "palmar" if rng.random() < 0.5 else "dorsal"
     return side

@@ -114,7 +114,9 @@ def test_neodavid_weighs_the_orientation_error_as_when_its_speed_share_was_chose
     without its w_r fails here); the core keeps w_r = 1."""
     from fingerflow.robots.load import load_spec
 
+    from fingerflow.orientation import orientation_rates
+
     neodavid = load_spec("neodavid")
-    rate = float(np.min(neodavid.finger_flow.stiffness)) / 2.0
+    rate = float(np.min(orientation_rates(neodavid.finger_flow.stiffness)))
     assert IKParams.for_robot(neodavid).orientation_weight * rate**2 == pytest.approx(ORIENTATION_ERROR_WEIGHT)
     assert IKParams.default().orientation_weight == 1.0
