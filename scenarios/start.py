@@ -13,7 +13,7 @@ import math
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import mujoco
 import numpy as np
@@ -27,6 +27,9 @@ from fingerflow.scenarios.task import Draw, Placement, object_in_world, task_for
 from fingerflow._checks import FloatArray
 from fingerflow.flow import Region, semi_tangent_flow
 from fingerflow.hull import HandHull
+
+if TYPE_CHECKING:
+    from fingerflow.robots.grasp_reach import GraspPosture
 
 
 @dataclass
@@ -232,21 +235,29 @@ def _posture_placing(
     return posture_placing_object(robot, centre, x_hand, near, lower, upper)
 
 
+def _grasp_posture_at(
+    robot: PinocchioRobot, scenario: Scenario, centre: FloatArray, axis: FloatArray
+) -> GraspPosture | None:
+    """The arm's posture holding the object (centre [m], unit axis, world) at the scenario's
+    grasp pose (``x*``, ``ᴴR_d``'s axis) within its limits, or ``None`` where there is none
+    (:func:`fingerflow.robots.grasp_reach.grasp_posture`)."""
+    from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
+
+    params = scenario.controller.finger_flow
+    attractor = np.array([0.0, 0.0, params.flow.attractor_height])
+    return grasp_posture(robot, centre, axis, attractor, params.desired_rotation, solver_starts(robot, 6))
+
+
 def _check_grasp_reach(robot: PinocchioRobot, scenario: Scenario, centre: FloatArray) -> None:
     """Raise ``ValueError`` naming ``setup.object_centre`` unless the arm can hold the upright
     object there at the grasp pose (``x*``, ``ᴴR_d``'s axis) within its limits, and naming
     ``setup.table_radius`` if, holding it, the robot passes within ``SUPPORT_CLEARANCE`` of the
     kind's support (checked once per scenario and process)."""
-    from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
-
     support = task_for(scenario.kind).support(scenario, centre)
     key = (scenario.name, repr((centre.tolist(), scenario.controller.finger_flow.desired_rotation.tolist(), support)))
     if key in _GRASP_CHECKED:
         return
-    params = scenario.controller.finger_flow
-    starts = solver_starts(robot, 6)
-    attractor = np.array([0.0, 0.0, params.flow.attractor_height])
-    found = grasp_posture(robot, centre, np.array([0.0, 0.0, 1.0]), attractor, params.desired_rotation, starts)
+    found = _grasp_posture_at(robot, scenario, centre, np.array([0.0, 0.0, 1.0]))
     if found is None:
         raise ValueError(
             f"scenario {scenario.name!r}: setup.object_centre {centre.tolist()}: the arm cannot hold the upright "
@@ -254,7 +265,7 @@ def _check_grasp_reach(robot: PinocchioRobot, scenario: Scenario, centre: FloatA
             "joint limits"
         )
     if support is not None:
-        clear = support_clearance(robot, found.q, support, params.power_grasp)
+        clear = support_clearance(robot, found.q, support, scenario.controller.finger_flow.power_grasp)
         if clear < SUPPORT_CLEARANCE:
             raise ValueError(
                 f"scenario {scenario.name!r}: setup.table_radius {support.radius}: the arm holding the grasp pose "
@@ -294,12 +305,28 @@ def support_clearance(robot: PinocchioRobot, q_arm: FloatArray, support: Table, 
 def _unreachable(
     robot: PinocchioRobot, scenario: Scenario, placed: Placement, q: FloatArray, shoulder: FloatArray, reach: float
 ) -> str | None:
-    """Why a placement cannot start a trial (beyond the arm's reach, the hand not clear of the
-    scene or the object out of view), or ``None``."""
-    if float(np.linalg.norm(np.asarray(placed.bottle.position) - shoulder)) > reach:
-        placed_by = "setup.table_centre and setup.grid_span" if scenario.kind == "tabletop" else "setup.start_distance"
+    """Why a placement cannot start a trial (the object beyond the arm's reach or where the arm
+    cannot hold it at the grasp pose, the hand not clear of the scene or the object out of
+    view), or ``None``.
+
+    *Where the arm can hold it*: Sec. 6 places the bottle "always within the reachable space of
+    the robot". For Finger Flow's fixed grasp pose that space is the places at which the arm
+    holds the object's centre at ``x*`` with its axis on ``ᴴR_d``'s within the joint limits
+    (:mod:`fingerflow.robots.grasp_reach`; on 5 joints an isolated posture, which a place may
+    lack though it lies within the arm's length). A kind whose object stands at one place
+    is checked once (:func:`_check_grasp_reach`); the others at each drawn start place."""
+    placed_by = "setup.table_centre and setup.grid_span" if scenario.kind == "tabletop" else "setup.start_distance"
+    bottle = placed.bottle
+    if float(np.linalg.norm(np.asarray(bottle.position) - shoulder)) > reach:
         return f"object beyond the arm's reach of {reach:.2f} m ({placed_by})"
-    scene = Scene(table=placed.table, bottle=placed.bottle, **placed.scene_options)
+    if task_for(scenario.kind).object_centre(scenario) is None:
+        axis = np.asarray(bottle.orientation)[:, 2]
+        if _grasp_posture_at(robot, scenario, np.asarray(bottle.position), axis) is None:
+            return (
+                "the arm cannot hold the object at the grasp pose there within its limits "
+                f"({placed_by}, or controller.finger_flow.desired_rotation)"
+            )
+    scene = Scene(table=placed.table, bottle=bottle, **placed.scene_options)
     if not _clear_start(robot.spec, scene, q, scenario.tracker.min_visible):
         return "hand not clear of the scene, below the table's top or object out of view"
     return None

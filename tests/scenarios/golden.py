@@ -28,7 +28,13 @@ from fingerflow._yaml import deep_merge
 
 FILE = Path(__file__).resolve().parent / "data" / "golden.json"
 CASES: dict[str, dict[str, Any]] = {
-    "tabletop": {"kind": "tabletop"},
+    # the shipped tabletop's grasp pose: the robot's own (the roly-poly's) is held nowhere on the table
+    "tabletop": {
+        "kind": "tabletop",
+        "controller": {
+            "finger_flow": {"desired_rotation": {"axis": [1.0, 0.0, 0.0], "angle_deg": 90.0, "spin_deg": 25.0}}
+        },
+    },
     "swinging_bottle": {"kind": "swinging_bottle"},
     "handover": {"kind": "handover"},
     "handover_adversarial": {"kind": "handover", "setup": {"mode": "adversarial"}},

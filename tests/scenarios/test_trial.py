@@ -21,7 +21,10 @@ OUTCOMES = {"success", "dropped", "false_confirmation", "finger_collision", "kno
 def test_a_short_trial_runs_and_reports(kind: str, tmp_path: Path) -> None:
     """A 0.5 s trial of each kind: the hand closes in on the object, and the row says what
     the trajectory shows (its start, its closest approach, no grasp in that time)."""
-    scenario = scenario_from_dict({"kind": kind, "duration": 0.5, "seed": 3}, tmp_path, kind)
+    data: dict[str, Any] = {"kind": kind, "duration": 0.5, "seed": 3}
+    if kind == "tabletop":  # the robot's grasp pose is the roly-poly's: the arm holds it nowhere on the table
+        data["controller"] = load_mapping(SHIPPED["tabletop"])["controller"]
+    scenario = scenario_from_dict(data, tmp_path, kind)
     row = run_trial(scenario, 0, tmp_path / "trajectories")
     assert row["trial"] == 0 and row["outcome"] in OUTCOMES and row["side"] in ("palmar", "dorsal")
     assert row["simulated_s"] == pytest.approx(0.5, abs=0.002)
@@ -277,6 +280,38 @@ def test_the_roly_poly_stands_at_one_place_and_the_hand_starts_around_it(tmp_pat
     with pytest.raises(ValueError, match=r"set setup.side: palmar"):
         for k in range(10):  # a dorsal trial among them
             draw_setup(cone, k, robot)
+
+
+def test_a_drawn_object_lies_where_the_arm_can_hold_it_at_the_grasp_pose(tmp_path: Path) -> None:
+    """Sec. 6: the bottle is "always within the reachable space of the robot": a start place
+    at which the arm cannot hold the object at the grasp pose within its limits is redrawn.
+    The shipped tabletop's trials 1 and 4 (seed 0) were drawn at (0.30, 0.20, 1.15) and
+    (0.15, 0.275, 1.15) m, across the body, where the 5 joints have no such posture (both
+    failed); a table put where no place is reachable is refused, naming the fields."""
+    from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
+    from fingerflow.robots.pinocchio_model import PinocchioRobot
+    from fingerflow.scenarios.start import draw_setup
+
+    scenario = scenario_from_dict(load_mapping(SHIPPED["tabletop"]), SHIPPED["tabletop"].parent, "tabletop")
+    robot = PinocchioRobot(scenario.robot)
+    params = scenario.controller.finger_flow
+    x_star = np.array([0.0, 0.0, params.flow.attractor_height])
+    for k in (1, 4):
+        bottle = draw_setup(scenario, k, robot).scene.bottle
+        assert bottle is not None
+        centre = np.asarray(bottle.position)
+        assert np.linalg.norm(centre[:2] - [0.3, 0.2]) > 1e-3 and np.linalg.norm(centre[:2] - [0.15, 0.275]) > 1e-3
+        axis = np.asarray(bottle.orientation)[:, 2]
+        assert grasp_posture(robot, centre, axis, x_star, params.desired_rotation, solver_starts(robot, 6))
+    far = scenario_from_dict(
+        {
+            **load_mapping(SHIPPED["tabletop"]),
+            "setup": {"table_centre": [0.3, 0.2], "grid_span": 0.01, "table_heights": [1.0, 1.0, 1.0]},
+        },
+        tmp_path,
+    )
+    with pytest.raises(ValueError, match=r"cannot hold the object at the grasp pose there .*setup.table_centre"):
+        draw_setup(far, 0, robot, tries=20)
 
 
 @pytest.mark.parametrize("robot", ["neodavid", "allegro_xarm7"])
