@@ -10,4 +10,4 @@ output: results/handover
 # bottle's places, as on the tabletop (`fingerflow pose handover`).
 controller: {kind: ff, rate_hz: 1000, finger_flow: {desired_rotation: {axis: [1.0, 0.0, 0.0], angle_deg: 90.0, spin_deg: 25.0}}}
 tracker: {rate_hz: 30, latency: 0.033}
-setup: {mode: cooperative, release_delay: 0.2}
+setup: {mode: cooperative}  # the human lets go as the grasp is confirmed (setup.release_delay 0)

@@ -17,7 +17,11 @@ class Handover(Task):
     kind = "handover"
     setup_defaults: ClassVar[dict[str, Any]] = {
         "mode": "cooperative",  # cooperative | adversarial
-        "release_delay": 0.2,  # the human lets go this long after the grasp is confirmed [s]
+        # the human lets go this long after the grasp is confirmed [s]: at once, as the pour starts
+        # then. The human's hand is a weld on a mocap body, as stiff as the world: a pour begun
+        # while it still holds pulls the bottle out of the robot's hand (0.2 s, before 0.19.0: 3
+        # of the cooperative handover's 6 drops on seed 0, 2 of 4 on seed 1; docs/results.md)
+        "release_delay": 0.0,
         "evasion_speed": 0.3,  # adversarial moves [m/s]
         "start_distance": [0.3, 0.45],
     }

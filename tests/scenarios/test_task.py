@@ -67,6 +67,22 @@ def test_an_unregistered_kind_is_named(tmp_path: Path) -> None:
         register(Task)
 
 
+def test_the_human_lets_go_of_the_bottle_as_the_grasp_is_confirmed(tmp_path: Path) -> None:
+    """Exp. 3's hook: the human's hand (a weld on a mocap body, as stiff as the world) holds the
+    bottle until the grasp is confirmed and lets go on that tick, when the pour starts: held
+    0.2 s longer (before 0.19.0), the pour pulled the bottle out of the robot's hand."""
+    from fingerflow.scenarios.trial import Trial
+
+    scenario = scenario_from_dict({"kind": "handover"}, tmp_path)
+    run = Trial(scenario, 0)
+    episode, task, plant = run.episode, run.task, run.plant
+    weld = plant.model.equality("hold").id
+    task.disturb(episode, 1.0, 0.0, None)
+    assert plant.data.eq_active[weld] and not episode.released
+    task.disturb(episode, 1.0, 0.0, 1.0)  # confirmed on this tick
+    assert not plant.data.eq_active[weld] and episode.released
+
+
 def test_the_swinging_bottle_is_let_go_once_the_grasp_is_confirmed(tmp_path: Path) -> None:
     """Exp. 2's hook: the pushes come until the grasp is confirmed and none after it;
     ``release_delay`` after it the rope is unhooked, and the bottle that hung from it falls."""
