@@ -8,7 +8,6 @@ posture_gain: 1.0          # K_p [1/s]
 damping: 1.0e-8            # λ on |q̇|^2 [1/(rad/s)^2]
 limit_margin: 0.02         # stay this far inside the position limits [rad]
 velocity_scale: 1.0        # share of the URDF velocity limits the IK may use
-singular_value_min: 1.0e-4 # below it the translational Jacobian counts as singular [m/rad]
 scale_min: 0.05           # below this share of the flow's translation (a limit blocks it), also try the soft QP
 # The arm's links kept off the robot's own body, where robot.yaml names it (frames.body; controllers/body_clearance.py):
 body_clearance: 0.01       # d_s: the distance kept [m]

@@ -38,7 +38,6 @@ class IKParams:
     damping: float
     limit_margin: float
     velocity_scale: float
-    singular_value_min: float
     scale_min: float
     body_clearance: float
     body_influence: float
@@ -100,7 +99,6 @@ _IK_BOUNDS: dict[str, tuple[float, bool, float | None]] = {
     "damping": (0.0, True, None),
     "limit_margin": (0.0, False, None),
     "velocity_scale": (0.0, True, 1.0),
-    "singular_value_min": (0.0, True, None),
     "scale_min": (0.0, False, 1.0),
     "body_clearance": (0.0, False, None),
     "body_influence": (0.0, True, None),
