@@ -150,11 +150,12 @@ def cmd_pose(args: argparse.Namespace) -> dict[str, Any]:
     if scenario.bottle is None:
         raise SystemExit(f"fingerflow pose: scenario {args.scenario!r} has no object")
     robot = PinocchioRobot(scenario.robot)
-    # the object's start places of trials the scenario's own seed does not draw: the rule is not set on them
+    # the object's start places of trials the scenario's own seed does not draw: the rule is not set on
+    # them; as the kind places them, not only where the scenario's own pose is held (hold_check)
     drawing = scenario.with_trials(trials=args.places, seed=args.seed)
     centres = []
     for k in range(args.places):
-        placed = draw_setup(drawing, k, robot).scene.bottle
+        placed = draw_setup(drawing, k, robot, hold_check=False).scene.bottle
         assert placed is not None  # the scenario has an object
         centres.append(np.asarray(placed.position))
     spins = sorted({0.0, *(float(s) for s in np.arange(-90.0, 90.0, args.step))})  # the scenario's own among them

@@ -107,11 +107,18 @@ def start_region_test(scenario: Scenario) -> Callable[[FloatArray], bool]:
     return inside
 
 
-def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int = 400) -> Setup:
+def draw_setup(
+    scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int = 400, hold_check: bool = True
+) -> Setup:
     """Draw the trial's start; resample until the object is within the arm's reach, in view,
     clear of the hand, on the requested side and in the requested start region (draws
     outside the region are cheap and do not count as tries). Raises ``ValueError`` if none
-    is found, counting why each draw failed by the fields that decide it."""
+    is found, counting why each draw failed by the fields that decide it.
+
+    ``hold_check`` False skips the test that the arm can hold the object where it is placed at
+    the scenario's grasp pose (:func:`_unreachable`): the kind's places as it puts them, over
+    which a grasp pose is chosen (``fingerflow pose``), so that the choice does not see only the
+    places its own pose already holds."""
     rng = trial_rng(scenario, trial)
     in_region = start_region_test(scenario)
     task = task_for(scenario.kind)
@@ -156,7 +163,7 @@ def draw_setup(scenario: Scenario, trial: int, robot: PinocchioRobot, tries: int
         if isinstance(placed, str):
             rejected[placed] += 1
             continue
-        why = _unreachable(robot, scenario, placed, q, shoulder, reach)
+        why = _unreachable(robot, scenario, placed, q, shoulder, reach, hold_check)
         if why:
             rejected[why] += 1
             continue
@@ -303,7 +310,13 @@ def support_clearance(robot: PinocchioRobot, q_arm: FloatArray, support: Table, 
 
 
 def _unreachable(
-    robot: PinocchioRobot, scenario: Scenario, placed: Placement, q: FloatArray, shoulder: FloatArray, reach: float
+    robot: PinocchioRobot,
+    scenario: Scenario,
+    placed: Placement,
+    q: FloatArray,
+    shoulder: FloatArray,
+    reach: float,
+    hold_check: bool = True,
 ) -> str | None:
     """Why a placement cannot start a trial (the object beyond the arm's reach or where the arm
     cannot hold it at the grasp pose, the hand not clear of the scene or the object out of
@@ -319,7 +332,7 @@ def _unreachable(
     bottle = placed.bottle
     if float(np.linalg.norm(np.asarray(bottle.position) - shoulder)) > reach:
         return f"object beyond the arm's reach of {reach:.2f} m ({placed_by})"
-    if task_for(scenario.kind).object_centre(scenario) is None:
+    if hold_check and task_for(scenario.kind).object_centre(scenario) is None:
         axis = np.asarray(bottle.orientation)[:, 2]
         if _grasp_posture_at(robot, scenario, np.asarray(bottle.position), axis) is None:
             return (

@@ -173,6 +173,21 @@ def test_pose_reports_the_spins_the_cage_admits_and_the_arms_pick(capsys: pytest
     assert all(v["cage_clearance"] >= 1.0 for k, v in figures.items() if k.startswith("spin_"))
 
 
+def test_pose_weighs_the_spins_over_the_places_the_kind_puts_the_object(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The places are the kind's, not only those the scenario's own pose is held at (which the
+    trials' draw keeps): a tabletop with the robot's pose, held nowhere over the table, still
+    gets its spins weighed, the own one reaching no place."""
+    data = yaml.safe_load(SHIPPED["tabletop"].read_text())
+    del data["controller"]  # the robot's grasp pose, the roly-poly's
+    path = tmp_path / "tabletop.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["pose", str(path), "--places", "2", "--step", "45", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert figures["places"] == 2 and figures["spin_+0"]["reached"] == 0.0
+
+
 def test_a_folder_holding_another_run_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """Issue 16, item 1: another scenario, seed or controller into the same --out never
     resumes from the other run's rows; more trials of the same run do."""

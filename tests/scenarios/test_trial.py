@@ -287,7 +287,8 @@ def test_a_drawn_object_lies_where_the_arm_can_hold_it_at_the_grasp_pose(tmp_pat
     at which the arm cannot hold the object at the grasp pose within its limits is redrawn.
     The shipped tabletop's trials 1 and 4 (seed 0) were drawn at (0.30, 0.20, 1.15) and
     (0.15, 0.275, 1.15) m, across the body, where the 5 joints have no such posture (both
-    failed); a table put where no place is reachable is refused, naming the fields."""
+    failed); a table put where no place is reachable is refused, naming the fields. Without the
+    check (``fingerflow pose``'s places) trial 1 stands where the kind put it."""
     from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
     from fingerflow.robots.pinocchio_model import PinocchioRobot
     from fingerflow.scenarios.start import draw_setup
@@ -303,6 +304,9 @@ def test_a_drawn_object_lies_where_the_arm_can_hold_it_at_the_grasp_pose(tmp_pat
         assert np.linalg.norm(centre[:2] - [0.3, 0.2]) > 1e-3 and np.linalg.norm(centre[:2] - [0.15, 0.275]) > 1e-3
         axis = np.asarray(bottle.orientation)[:, 2]
         assert grasp_posture(robot, centre, axis, x_star, params.desired_rotation, solver_starts(robot, 6))
+    # the places as the kind puts them, over which `fingerflow pose` chooses the grasp pose
+    unchecked = draw_setup(scenario, 1, robot, hold_check=False).scene.bottle
+    assert unchecked is not None and np.allclose(unchecked.position[:2], [0.3, 0.2])
     far = scenario_from_dict(
         {
             **load_mapping(SHIPPED["tabletop"]),
