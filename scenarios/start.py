@@ -1,6 +1,7 @@
 """A trial's start, drawn from its seed: the arm's posture, the object placed by the
-scenario's kind (``scenarios/tasks/``), checked within the arm's reach, in view, clear of
-the hand, on the requested side and in the requested start region.
+scenario's kind (``scenarios/tasks/``), checked within the arm's reach and where the arm can
+hold it at the grasp pose, in view, clear of the hand, on the requested side and in the
+requested start region.
 
 Trial ``k`` draws from the seed ``[seed, k]``, so its start is the same whichever worker
 draws it, and every rung of the ladder study (the arm, a floating hand) starts from the same
