@@ -164,7 +164,8 @@ def draw_setup(
         if isinstance(placed, str):
             rejected[placed] += 1
             continue
-        why = _unreachable(robot, scenario, placed, q, shoulder, reach, hold_check)
+        # a kind whose object stands at one place had it checked once, above
+        why = _unreachable(robot, scenario, placed, q, shoulder, reach, hold_check and fixed is None)
         if why:
             rejected[why] += 1
             continue
@@ -317,7 +318,7 @@ def _unreachable(
     q: FloatArray,
     shoulder: FloatArray,
     reach: float,
-    hold_check: bool = True,
+    hold_check: bool,
 ) -> str | None:
     """Why a placement cannot start a trial (the object beyond the arm's reach or where the arm
     cannot hold it at the grasp pose, the hand not clear of the scene or the object out of
@@ -327,13 +328,14 @@ def _unreachable(
     the robot". For Finger Flow's fixed grasp pose that space is the places at which the arm
     holds the object's centre at ``x*`` with its axis on ``ᴴR_d``'s within the joint limits
     (:mod:`fingerflow.robots.grasp_reach`; on 5 joints an isolated posture, which a place may
-    lack though it lies within the arm's length). A kind whose object stands at one place
-    is checked once (:func:`_check_grasp_reach`); the others at each drawn start place."""
+    lack though it lies within the arm's length); tested where ``hold_check`` (the draw's, for the
+    kinds that place the object anew each trial: one that stands at one place is checked once,
+    :func:`_check_grasp_reach`)."""
     placed_by = "setup.table_centre and setup.grid_span" if scenario.kind == "tabletop" else "setup.start_distance"
     bottle = placed.bottle
     if float(np.linalg.norm(np.asarray(bottle.position) - shoulder)) > reach:
         return f"object beyond the arm's reach of {reach:.2f} m ({placed_by})"
-    if hold_check and task_for(scenario.kind).object_centre(scenario) is None:
+    if hold_check:
         axis = np.asarray(bottle.orientation)[:, 2]
         if _grasp_posture_at(robot, scenario, np.asarray(bottle.position), axis) is None:
             return (

@@ -21,20 +21,16 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from fingerflow.scenarios.spec import scenario_from_dict
+from fingerflow.scenarios.spec import SHIPPED, scenario_from_dict
 from fingerflow.scenarios.trial import run_trial
 
-from fingerflow._yaml import deep_merge
+from fingerflow._yaml import deep_merge, load_mapping
 
 FILE = Path(__file__).resolve().parent / "data" / "golden.json"
 CASES: dict[str, dict[str, Any]] = {
-    # the shipped tabletop's grasp pose: the robot's own (the roly-poly's) is held nowhere on the table
-    "tabletop": {
-        "kind": "tabletop",
-        "controller": {
-            "finger_flow": {"desired_rotation": {"axis": [1.0, 0.0, 0.0], "angle_deg": 90.0, "spin_deg": 25.0}}
-        },
-    },
+    # the shipped tabletop's controller (its grasp pose): the robot's own, the roly-poly's, is held
+    # nowhere on the table
+    "tabletop": {"kind": "tabletop", "controller": load_mapping(SHIPPED["tabletop"])["controller"]},
     "swinging_bottle": {"kind": "swinging_bottle"},
     "handover": {"kind": "handover"},
     "handover_adversarial": {"kind": "handover", "setup": {"mode": "adversarial"}},
