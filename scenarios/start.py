@@ -180,9 +180,11 @@ def draw_setup(
     )
 
 
-# A start posture draws each drawn joint around home within this share of its half range
-# (where the object stands at one place, the posture nearest it that starts the hand around
-# the object, START_MARGIN inside the limits, so that no start begins on a limit).
+# A start posture draws each drawn joint around home within this share of its half range,
+# clipped START_MARGIN inside the limits (where the object stands at one place, the posture
+# nearest it that starts the hand around the object, as far inside): no start begins on a
+# limit (issue 14; before 0.20.0 the experiments' draws were clipped onto the limit itself,
+# shoulder_2 = 0 in about a fifth of their starts).
 POSTURE_SPREAD = 0.3
 AROUND_OBJECT_SPREAD = 0.6
 START_MARGIN = 0.05  # [rad]
@@ -209,7 +211,8 @@ def _draw_posture(
     around_object: bool = False,
 ) -> tuple[FloatArray, str]:
     """The arm's start (its active joints, [rad]) around home, and the side facing the object
-    (drawn unless given); clipped into the limits unless the object stands at one place. The
+    (drawn unless given); clipped ``START_MARGIN`` inside the limits unless the object stands at
+    one place (then :func:`_posture_placing` keeps that margin). The
     robot's own active joints are drawn; unlocked ones start at their locked values, so a
     7-joint arm starts from the same hand poses as the 5-joint one."""
     spec = robot.spec
@@ -224,7 +227,7 @@ def _draw_posture(
         side = _draw_side(scenario, rng)
     if around_object:  # the start's posture is solved from it, within the limits (_posture_placing)
         return q, side
-    q[:drawn] = np.clip(q[:drawn], lo[:drawn], hi[:drawn])
+    q[:drawn] = np.clip(q[:drawn], lo[:drawn] + START_MARGIN, hi[:drawn] - START_MARGIN)
     return q, side
 
 

@@ -318,6 +318,24 @@ def test_a_drawn_object_lies_where_the_arm_can_hold_it_at_the_grasp_pose(tmp_pat
         draw_setup(far, 0, robot, tries=20)
 
 
+def test_an_experiment_starts_the_arm_inside_its_limits() -> None:
+    """Issue 14: no start posture begins on a limit. The experiments' arm is drawn around home
+    and clipped START_MARGIN inside the limits: the tabletop's trials 3, 12 and 18 (seed 0),
+    drawn with shoulder_2 below its 0 rad limit, were put on it before 0.20.0."""
+    from fingerflow.robots.pinocchio_model import PinocchioRobot
+    from fingerflow.scenarios.start import START_MARGIN, draw_setup
+
+    scenario = scenario_from_dict(load_mapping(SHIPPED["tabletop"]), SHIPPED["tabletop"].parent, "tabletop")
+    robot = PinocchioRobot(scenario.robot)
+    lim = robot.limits()
+    n = len(scenario.robot.arm_active)
+    margins = []
+    for k in (3, 12, 18):
+        q = draw_setup(scenario, k, robot).q_arm
+        margins.append(min(np.min(q - lim.lower[:n]), np.min(lim.upper[:n] - q)))
+    assert min(margins) >= START_MARGIN - 1e-12, margins
+
+
 @pytest.mark.parametrize("robot", ["neodavid", "allegro_xarm7"])
 @pytest.mark.parametrize("kind", KINDS)
 def test_every_shipped_scenario_runs_with_every_shipped_robot(kind: str, robot: str, tmp_path: Path) -> None:
