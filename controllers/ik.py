@@ -16,8 +16,9 @@ joint gets exactly zero. With ``J = [J_v; J_ω]`` the Jacobian of ``{H}`` in its
    translation comes first at the flow's full speed (``s = 1`` whenever the limits allow it)
    and the hand turns with whatever joint speed that leaves; on neoDavid that turns the
    cylinder's axis away from ``ᴴR_d`` while the velocity limits bind. neoDavid's arm runs
-   ``w_s = 1``: at most half the flow's speed, less while the orientation needs the joints
-   (docs/results.md, "The arm gives the turn time");
+   ``w_s = 2`` (``s₀ = 1``): the flow's full speed where nothing binds, traded against the turn
+   where the limits bind (docs/results.md, "The IK follows the flow's speed"; 0.10.0-0.19.0:
+   ``w_s = 1``, half the flow's speed, "The arm gives the turn time");
 3. posture, below both: ``w_p |q̇ - K_p (q_pref - q)|²``, plus damping ``λ |q̇|²``;
 
 subject to the joint limits over one control period, ``q_min + m ≤ q + q̇ dt ≤ q_max - m``

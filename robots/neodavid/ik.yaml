@@ -2,15 +2,18 @@
 # Jacobian's inverse, Eq. (22), on a 7-joint arm).
 #
 # w_s of the translation's speed share s (controllers/ik.py: s² - w_s s pulls s toward w_s/2):
-# 1 instead of the core's 10⁴. With 10⁴ the translation takes the 5 joints' speed first and the
-# hand turns with what is left: from the study's starts the velocity limits bind in the first
-# 0.2-0.4 s and the cylinder's axis turns away from ᴴR_d (86° -> 99° in trial 24) while the hand
-# closes in, and the hand meets the bottle 50-70° off. With 1 the hand moves at most half the
-# flow's speed, less while the orientation needs the joints (s 0.2-0.5 as it nears the object),
-# and the bottle arrives turned. Ladder, exact joint tracking, perfect perception, seed 0: 98 of
-# 100 grasped against 86 (1 lost, 13 won, p = 0.0018; the floating hand 99); the value 1 was the
-# one tried, equal to the orientation's weight w_r. docs/results.md, "The arm gives the turn time".
-scale_weight: 1.0
+# 2 instead of the core's 10⁴, by the rule s₀ = w_s/2 = 1: where no limit binds the hand follows
+# the flow at the flow's own speed (Eq. (18)), and where the joints' limits bind the speed is
+# traded against the turn (w_r below) instead of the translation taking the joints first. 0.10.0
+# chose 1 (half the flow's speed) when the orientation regulator's K was 5 /s, slower than the
+# translation (rate 2.5 /s against a_1 = 5 /s): the halved approach gave the turn its time. Since
+# 0.17.0 K follows the paper's rule itself (rate 10 /s, twice the translation's), so the IK no
+# longer halves the flow. The value is the rule's, the one tried (0.20.0, seeds 0 and 1, the same
+# starts): the experiments hold 247 of 300 against 232 (16 lost, 31 won, p = 0.04; the handover
+# 90 against 77 of 100, p = 0.004), Table 2's FF 283 of 294 against 292 (9 lost, p = 0.004: the
+# shipped tracker's; with perfect perception the ladder's arm grasps 100 of 100 against 99).
+# docs/results.md, "The IK follows the flow's speed".
+scale_weight: 2.0
 #
 # w_r of the orientation's residual |J_ω q̇ - ω|² (controllers/ik.py, priority 2): 1/16 instead
 # of the core's 1. The IK trades that residual against the translation's speed share; ω is the

@@ -242,7 +242,7 @@ def test_the_scale_weight_trades_the_translations_speed_for_the_turn(
 ) -> None:
     """``s² - w_s s`` pulls the translation's speed share toward ``w_s / 2``: at 10⁴ (the core's)
     the translation keeps the flow's full speed and the turn gets what the joints' speed limits
-    leave; at 1 (neoDavid's) the hand moves at half the speed where nothing binds, and where the
+    leave; at 1 (neoDavid's before 0.20.0) the hand moves at half the speed where nothing binds, and where the
     limits bind it gives up more of it for the turn. The direction is exact either way (but in
     the soft mode, which slides along a blocking limit)."""
     base = dataclasses.replace(IKParams.default(), posture_weight=0.0)

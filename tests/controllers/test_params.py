@@ -88,7 +88,7 @@ def test_a_robot_names_its_own_ik_parameters(tmp_path: Any) -> None:
 
     neodavid = load_spec("neodavid")
     assert neodavid.ik_file is not None and neodavid.ik_file.name == "ik.yaml"
-    assert IKParams.for_robot(neodavid).scale_weight == 1.0
+    assert IKParams.for_robot(neodavid).scale_weight == 2.0  # s₀ = 1: the flow's speed
     assert IKParams.default().scale_weight == 1.0e4
     assert IKParams.for_robot(neodavid, {"scale_weight": 50.0}).scale_weight == 50.0
     assert load_spec("allegro_xarm7").ik_file is None
