@@ -183,8 +183,8 @@ def draw_setup(
 # A start posture draws each drawn joint around home within this share of its half range,
 # clipped START_MARGIN inside the limits (where the object stands at one place, the posture
 # nearest it that starts the hand around the object, as far inside): no start begins on a
-# limit (issue 14; before 0.20.0 the experiments' draws were clipped onto the limit itself,
-# shoulder_2 = 0 in about a fifth of their starts).
+# limit (issue 14; before 0.20.0 the experiments' draws were clipped onto the limit itself:
+# shoulder_2 = 0 in 12 of the tabletop's 50 starts, seed 0).
 POSTURE_SPREAD = 0.3
 AROUND_OBJECT_SPREAD = 0.6
 START_MARGIN = 0.05  # [rad]
