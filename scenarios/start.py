@@ -227,8 +227,16 @@ def _draw_posture(
         side = _draw_side(scenario, rng)
     if around_object:  # the start's posture is solved from it, within the limits (_posture_placing)
         return q, side
-    q[:drawn] = np.clip(q[:drawn], lo[:drawn] + START_MARGIN, hi[:drawn] - START_MARGIN)
+    q[:drawn] = np.clip(q[:drawn], *_start_box(robot))
     return q, side
+
+
+def _start_box(robot: PinocchioRobot) -> tuple[FloatArray, FloatArray]:
+    """The drawn joints' range for a start posture: ``START_MARGIN`` inside their limits [rad]
+    (unlocked joints start at their locked values and are not drawn)."""
+    drawn = len(robot.spec.arm_active) - len(robot.spec.unlocked)
+    lim = robot.limits()
+    return lim.lower[:drawn] + START_MARGIN, lim.upper[:drawn] - START_MARGIN
 
 
 _GRASP_CHECKED: set[tuple[str, str]] = set()
@@ -241,10 +249,7 @@ def _posture_placing(
     object's centre ``centre`` (world) at ``x_hand`` in the start hand frame; ``None`` if none."""
     from fingerflow.robots.grasp_reach import posture_placing_object
 
-    drawn = len(robot.spec.arm_active) - len(robot.spec.unlocked)  # unlocked joints start locked
-    lim = robot.limits()
-    lower, upper = lim.lower[:drawn] + START_MARGIN, lim.upper[:drawn] - START_MARGIN
-    return posture_placing_object(robot, centre, x_hand, near, lower, upper)
+    return posture_placing_object(robot, centre, x_hand, near, *_start_box(robot))
 
 
 def _grasp_posture_at(
