@@ -53,16 +53,18 @@ MAX_OBJECT_TWIST = 1.0e6
 
 Shape = tuple[float, float, float, float]
 PosedHull = tuple[FloatArray, FloatArray, FloatArray, Shape]
-FlowTuple = tuple[float, float, float, float, float, bool, bool, float, float, bool]
+FlowTuple = tuple[float, float, float, float, float, float, bool, float, float, bool]
 
 
 def flow_tuple(p: Any) -> FlowTuple:
     """A :class:`fingerflow.flow.FlowParams` as the kernel takes it: ``(a_1, a_3, x3*, σ_1,
-    Γ_0, renormalised η, virtual ellipse at s_1, κ, barrier width, slide inside)``."""
+    Γ_0, η's scale, virtual ellipse at s_1, κ, barrier width, slide inside)``; η's scale is
+    :func:`eta_scale` of the form, computed once per flow instead of at every point."""
+    sigma1, gamma0 = float(p.sigma1), float(p.gamma0)
     return (
-        float(p.a1), float(p.a3), float(p.attractor_height), float(p.sigma1), float(p.gamma0),
-        p.eta_form == "renormalised", p.s1_continuity == "virtual_ellipse", float(p.s1_blend),
-        float(p.barrier), p.inside == "slide",
+        float(p.a1), float(p.a3), float(p.attractor_height), sigma1, gamma0,
+        eta_scale(sigma1, gamma0, p.eta_form == "renormalised"), p.s1_continuity == "virtual_ellipse",
+        float(p.s1_blend), float(p.barrier), p.inside == "slide",
     )  # fmt: skip
 
 
@@ -74,7 +76,7 @@ def interval(ext: FloatArray, alpha: float) -> tuple[int, int, float, float]:
     """Knot interval of ``α``: ``(k, k + 1 mod K, t, α_{k+1} - α_k)``, the last one wrapping to
     ``α_0 + 2π``; ``t = (α - α_k)/(α_{k+1} - α_k)``."""
     count = ext.shape[0] - 1
-    a = alpha % TWO_PI
+    a = alpha if 0.0 <= alpha < TWO_PI else alpha % TWO_PI
     if a < ext[0]:
         a += TWO_PI
     k = -1
@@ -201,11 +203,17 @@ def nearest(
 
 
 @jit
-def _first_touch(low: float, high: float, contains: bool) -> float:
-    """Clockwise angle from ``+z2`` at which a ray first meets a shape seen in ``[low, high]``."""
-    if contains or (low <= 0.0 <= high):
-        return 0.0
-    return low if low > 0.0 else math.pi
+def _earlier(s: float, c: float, best_s: float, best_c: float) -> bool:
+    """Whether the direction ``(s, c) = (sin β, cos β)``, ``β ∈ (0, π/2]``, lies clockwise from
+    ``+z2`` before ``(best_s, best_c)`` (``sin(β_best - β) > 0``; either need not be unit)."""
+    return s * best_c < best_s * c
+
+
+@jit
+def _circle_tangent(ua: float, ub: float, root: float, r2: float, sign: float) -> tuple[float, float]:
+    """A tangent point of the unit circle seen from ``(u_a, u_b)`` (``r² = u_a² + u_b² > 1``,
+    ``root = √(r² - 1)``, ``sign`` ±1 for either): the tip ellipse's in its own frame (Eq. (B.7)-(B.10))."""
+    return (ua - sign * root * ub) / r2, (ub + sign * root * ua) / r2
 
 
 @jit
@@ -218,34 +226,58 @@ def cone_direction(shape: Shape, prof: tuple[float, ...], z_star: float) -> tupl
     the ellipse is the unit circle). The slabs lie in the convex hull of the discs and the
     ellipse, so they never touch first. ``β`` is bounded to ``[0, π/2]`` so that the cone
     ``R_0`` (A.16) is convex and invariant (App. C.1 needs a slope ``k > 0``).
+
+    Computed on directions, not angles: a disc at ``v`` (``|v| = d > w``) is touched first
+    along ``v`` turned back by its half-angle, ``(v_x k - v_y w, v_y k + v_x w)/d²`` with
+    ``k = √(d² - w²)``, and ``+z2`` itself meets it where ``v_y ≥ k``; the ellipse's two
+    tangents from ``z*`` are compared by their cross product. A shape seen only beyond
+    ``π/2`` (or behind ``z*``) leaves the bound.
     """
     w = shape[1]
-    beta = math.pi
+    best_s, best_c = 1.0, 0.0  # β = π/2, the bound
     for j in range(3):
         vx, vy = prof[2 * j], prof[2 * j + 1] - z_star
-        dist = math.hypot(vx, vy)
-        centre = math.atan2(vx, vy)
-        half = math.asin(min(max(w / max(dist, 1e-300), 0.0), 1.0))
-        beta = min(beta, _first_touch(centre - half, centre + half, dist <= w))
+        d2 = vx * vx + vy * vy
+        if d2 <= w * w:  # z* in the disc
+            return 0.0, 1.0
+        k = math.sqrt(d2 - w * w)
+        if vy >= k:  # +z2 meets the disc
+            return 0.0, 1.0
+        s, c = (vx * k - vy * w) / d2, (vy * k + vx * w) / d2
+        if s > 0.0 and c >= 0.0 and _earlier(s, c, best_s, best_c):
+            best_s, best_c = s, c
     lx, ly, tx, ty, ta = prof[10], prof[11], prof[15], prof[16], prof[17]
     rx, ry = -tx, z_star - ty
     ua = (rx * lx + ry * ly) / ta
     ub = (rx * ly - ry * lx) / w
     r2 = ua * ua + ub * ub
-    inside = r2 <= 1.0
-    r2s = 2.0 if inside else r2
-    root = math.sqrt(r2s - 1.0)
-    low, high = math.inf, -math.inf
-    for sign in (1.0, -1.0):
-        qa = (ua - sign * root * ub) / r2s
-        qb = (ub + sign * root * ua) / r2s
-        px = tx + ta * qa * lx + w * qb * ly
-        py = ty + ta * qa * ly - w * qb * lx
-        angle = math.atan2(px, py - z_star)
-        low, high = min(low, angle), max(high, angle)
-    beta = min(beta, _first_touch(low, high, inside))
-    beta = min(max(beta, 0.0), 0.5 * math.pi)
-    return math.sin(beta), math.cos(beta)
+    if r2 <= 1.0:  # z* in the ellipse
+        return 0.0, 1.0
+    root = math.sqrt(r2 - 1.0)
+    # the directions from z* to the two tangent points, back in z
+    qa, qb = _circle_tangent(ua, ub, root, r2, 1.0)
+    x1, y1 = tx + ta * qa * lx + w * qb * ly, ty + ta * qa * ly - w * qb * lx - z_star
+    qa, qb = _circle_tangent(ua, ub, root, r2, -1.0)
+    x2, y2 = tx + ta * qa * lx + w * qb * ly, ty + ta * qa * ly - w * qb * lx - z_star
+    if x1 == 0.0 or x2 == 0.0:  # a tangent along ±z2: the angles' signs as atan2 gives them
+        a1, a2 = math.atan2(x1, y1), math.atan2(x2, y2)
+        low, high = min(a1, a2), max(a1, a2)
+        if low <= 0.0 <= high:
+            return 0.0, 1.0
+        if low > 0.0 and low <= 0.5 * math.pi and _earlier(math.sin(low), math.cos(low), best_s, best_c):
+            return math.sin(low), math.cos(low)
+        return best_s, best_c
+    if (x1 > 0.0) != (x2 > 0.0):  # the ellipse is seen across +z2 (or across -z2, as before)
+        return 0.0, 1.0
+    if x1 < 0.0:  # seen only counter-clockwise: β = π, bounded
+        return best_s, best_c
+    if x2 * y1 - y2 * x1 < 0.0:  # the second tangent comes first
+        x1, y1 = x2, y2
+    if y1 >= 0.0:  # within π/2
+        norm = math.sqrt(x1 * x1 + y1 * y1)
+        if _earlier(x1, y1, best_s, best_c):
+            return x1 / norm, y1 / norm
+    return best_s, best_c
 
 
 @jit
@@ -421,7 +453,9 @@ def surface_normal(
 @jit
 def meridian(x1: float, x2: float) -> tuple[float, float, float, float]:
     """Eq. (14): ``α = mod(atan2(x2, x1), 2π)``, ``ρ = |(x1, x2)|``, and ``cos α, sin α``."""
-    alpha = math.atan2(x2, x1) % TWO_PI
+    alpha = math.atan2(x2, x1)
+    if alpha < 0.0:  # the same as Python's % 2π for atan2's range, without the float modulo
+        alpha += TWO_PI
     rho = math.hypot(x1, x2)
     if rho > 0.0:
         return alpha, rho, x1 / rho, x2 / rho
@@ -444,13 +478,20 @@ def hull_point(
 
 
 @jit
-def eta(gamma: float, sigma1: float, gamma0: float, renormalised: bool) -> float:
-    """``η(Γ) = ½ [1 - tanh(σ_1 (Γ - Γ_0))]`` (Eq. (B.14)); renormalised, ``min(1, η(Γ)/η(1))``,
-    which is 1 on the boundary (docs/errata.md)."""
+def eta_scale(sigma1: float, gamma0: float, renormalised: bool) -> float:
+    """``η(1)`` of Eq. (B.14), the renormalised form's divisor, or -1 for the paper's form."""
+    return 0.5 * (1.0 - math.tanh(sigma1 * (1.0 - gamma0))) if renormalised else -1.0
+
+
+@jit
+def eta(gamma: float, sigma1: float, gamma0: float, scale: float) -> float:
+    """``η(Γ) = ½ [1 - tanh(σ_1 (Γ - Γ_0))]`` (Eq. (B.14)); with ``scale`` = ``η(1)``
+    (:func:`eta_scale`, renormalised) ``min(1, η(Γ)/η(1))``, which is 1 on the boundary
+    (docs/errata.md); with ``scale`` -1 the paper's form."""
     value = 0.5 * (1.0 - math.tanh(sigma1 * (gamma - gamma0)))
-    if not renormalised:
+    if scale < 0.0:
         return value
-    return min(1.0, value / (0.5 * (1.0 - math.tanh(sigma1 * (1.0 - gamma0)))))
+    return min(1.0, value / scale)
 
 
 @jit
@@ -468,11 +509,11 @@ def point_flow(
 ) -> tuple[float, float, float, int, float, float, float]:
     """``f_t(x)`` [m/s] of Eq. (18) at one point, with its region, ``Γ``, ``η`` and ``γ`` [rad]
     (the equations of :mod:`fingerflow.flow`): ``(v_1, v_2, v_3, region, Γ, η, γ)``."""
-    a1, a3, z_star, sigma1, gamma0, renormalised, virtual, blend, width, slide = p
+    a1, a3, z_star, sigma1, gamma0, scale, virtual, blend, width, slide = p
     alpha, rho, ca, sa = meridian(x1, x2)
     prof = profile(q, lens, ext, shape, alpha)
     gamma, nx, ny, slope, feature, g2, mx, my, slope2, feature2 = nearest(shape, prof, rho, x3)
-    e = eta(gamma, sigma1, gamma0, renormalised)
+    e = eta(gamma, sigma1, gamma0, scale)
     dz = x3 - z_star
     if x3 >= 0.0:  # palmar: Eq. (5)-(8), (16)-(17) on the dynamic plane
         fx, fy = -a1 * rho, -a3 * dz
@@ -636,8 +677,7 @@ def hull_batch(hull: PosedHull, points: FloatArray, normals: bool) -> FloatArray
             g, n1, n2, n3 = hull_point(q, lens, ext, shape, x1, x2, x3)
             out[i, 0], out[i, 1], out[i, 2], out[i, 3] = g, n1, n2, n3
         else:
-            alpha = math.atan2(x2, x1) % TWO_PI
-            rho = math.hypot(x1, x2)
+            alpha, rho, _, _ = meridian(x1, x2)
             out[i, 0] = nearest(shape, profile(q, lens, ext, shape, alpha), rho, x3)[0]
     return out
 
@@ -650,8 +690,7 @@ def nearest_batch(hull: PosedHull, points: FloatArray) -> FloatArray:
     n = points.shape[0]
     out = np.zeros((n, 10))
     for i in prange(n):
-        alpha = math.atan2(points[i, 1], points[i, 0]) % TWO_PI
-        rho = math.hypot(points[i, 0], points[i, 1])
+        alpha, rho, _, _ = meridian(points[i, 0], points[i, 1])
         g, nx, ny, slope, feature, g2, nx2, ny2, slope2, feature2 = nearest(
             shape, profile(q, lens, ext, shape, alpha), rho, points[i, 2]
         )

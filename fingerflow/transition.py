@@ -25,7 +25,7 @@ def transition(gamma: FloatArray, sigma1: float, gamma0: float, form: str = "ren
     if form not in ETA_FORMS:
         raise ValueError(f"form must be one of {list(ETA_FORMS)}, got {form!r}")
     g = np.asarray(gamma, dtype=np.float64)
-    renormalised = form == "renormalised"
-    values = [kernel.eta(float(v), float(sigma1), float(gamma0), renormalised) for v in g.ravel()]
+    scale = kernel.eta_scale(float(sigma1), float(gamma0), form == "renormalised")
+    values = [kernel.eta(float(v), float(sigma1), float(gamma0), scale) for v in g.ravel()]
     result: FloatArray = np.array(values, dtype=np.float64).reshape(g.shape)
     return result
