@@ -3,7 +3,7 @@
 
     python3 dev.py run    # create .venv, install fingerflow[sim], run the main job (headless)
     python3 dev.py test   # create .venv, install fingerflow[sim,cluster,dev] (and Debian's chromium for the
-                          # browser tests), run ruff, mypy and pytest
+                          # browser tests), run ruff, mypy and pytest on every core
 
 Extra arguments after the command go to the main job or to pytest.
 """
@@ -91,7 +91,9 @@ def main(argv: list[str]) -> int:
             sh(str(BIN / "ruff"), "format", "--check", ".")
             typecheck_tree()
             sh(str(BIN / "mypy"))
-            sh(str(BIN / "python"), "-m", "pytest", *rest)
+            # on every core (pytest-xdist), each test file on one worker so that its module
+            # fixtures run once; `-n 0` after the command runs it in one process
+            sh(str(BIN / "python"), "-m", "pytest", "-n", "auto", "--dist", "loadfile", *rest)
     except subprocess.CalledProcessError as error:
         return error.returncode or 1
     return 0

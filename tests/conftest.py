@@ -3,7 +3,8 @@
 Those tests take the ``rng`` fixture. By default it has one fixed seed, so two runs of the suite
 on one commit give the same pass/fail set. ``pytest --fuzz-seeds N`` runs each of them on N
 fresh seeds instead (printed in the header and in each test's id); ``FINGERFLOW_SEED=S`` replays
-one seed.
+one seed. Under pytest-xdist (``dev.py test`` runs the suite on every core) the workers take the
+controller's seeds, so every worker collects the same tests.
 """
 
 from __future__ import annotations
@@ -32,7 +33,10 @@ def _seeds(config: pytest.Config) -> list[int]:
     cached = getattr(config, "_fingerflow_seeds", None)
     if cached is None:
         count = int(config.getoption("--fuzz-seeds"))
-        if "FINGERFLOW_SEED" in os.environ:
+        drawn = getattr(config, "workerinput", {}).get("fingerflow_seeds")  # an xdist worker's
+        if drawn is not None:
+            cached = [int(s) for s in drawn]
+        elif "FINGERFLOW_SEED" in os.environ:
             cached = [int(os.environ["FINGERFLOW_SEED"])]
         elif count > 0:
             cached = [int(s) for s in np.random.SeedSequence().generate_state(count)]
@@ -40,6 +44,12 @@ def _seeds(config: pytest.Config) -> list[int]:
             cached = [FIXED_SEED]
         config._fingerflow_seeds = cached  # type: ignore[attr-defined]
     return list(cached)
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_configure_node(node: object) -> None:
+    """pytest-xdist: each worker runs the seeds the controller drew (fresh ones differ per process)."""
+    node.workerinput["fingerflow_seeds"] = _seeds(node.config)  # type: ignore[attr-defined]
 
 
 def pytest_report_header(config: pytest.Config) -> str:
