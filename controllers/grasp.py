@@ -19,6 +19,8 @@ def opposed(torques: FloatArray, thumb: np.ndarray, torque_min: float) -> bool:
     ``|τ_ext| ≥ τ_min`` [N m] (the confirmation's threshold). What
     :class:`fingerflow.fingers.ClosingFilter` holds ``ε`` on; NaN never counts."""
     felt = np.abs(np.asarray(torques, dtype=np.float64)) >= torque_min
+    if not felt.any():  # most ticks: nothing felt
+        return False
     return bool(felt[thumb].any() and felt[~thumb].any())
 
 

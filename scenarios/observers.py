@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from fingerflow.controllers.sequence import Phase
@@ -30,14 +30,13 @@ RECORD_RATE = 100.0  # [Hz] of the saved trajectory
 LOST_TRACKING_S = 1.0  # [s] without a fresh measurement for a lost track
 
 
-@dataclass(frozen=True)
-class Tick:
-    """One control tick as the loop saw it: the time [s], the object's true pose (4×4) and
-    speed [m/s], the hand's pose (4×4) as the controller knows it, the object's true and
-    seen position in ``{H}`` [m] (``seen`` False while the track is lost; ``fresh`` False while
-    the estimate is held or lost), the controller's output (``None`` while lost), the finger
-    torques [N m], the sequence's phase, ε, and the
-    hand link touching the object with the contact point (world) while approaching."""
+class Tick(NamedTuple):
+    """One control tick as the loop saw it (a named tuple: cheap to build every tick): the
+    time [s], the object's true pose (4×4) and speed [m/s], the hand's pose (4×4) as the
+    controller knows it, the object's true and seen position in ``{H}`` [m] (``seen`` False
+    while the track is lost; ``fresh`` False while the estimate is held or lost), the
+    controller's output (``None`` while lost), the finger torques [N m], the sequence's phase,
+    ε, and the hand link touching the object with the contact point (world) while approaching."""
 
     t: float
     truth: FloatArray
@@ -162,9 +161,13 @@ class Recorder:
         self.record: dict[str, list[Any]] = {k: [] for k in self.KEYS}
         self._next = 0.0
 
+    def due(self, t: float) -> bool:
+        """Whether a tick at ``t`` [s] is recorded (the loop reads the joints only then)."""
+        return t >= self._next
+
     def see(self, tick: Tick, q: FloatArray, engaged: bool) -> None:
-        """Record ``tick`` with the joints ``q`` after the plant's step."""
-        if tick.t < self._next:
+        """Record ``tick`` with the joints ``q`` after the plant's step (if :meth:`due`)."""
+        if not self.due(tick.t):
             return
         self._next += 1.0 / RECORD_RATE
         values = (

@@ -190,7 +190,8 @@ def run_loop(run: Trial, wall: float, observer: Observer | None = None) -> tuple
         if observer is not None:
             observer(run.state(tick))
         run.carrier.step(run.per_tick)
-        recorder.see(tick, run.plant.q(), bool(run.carrier.sequence.confirmation.engaged))
+        if recorder.due(tick.t):  # the joints read only at the recording rate
+            recorder.see(tick, run.plant.q(), bool(run.carrier.sequence.confirmation.engaged))
     return run.row(book, wall), {**recorder.arrays(), **run.metadata()}
 
 
