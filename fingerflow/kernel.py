@@ -264,8 +264,10 @@ def cone_direction(shape: Shape, prof: tuple[float, ...], z_star: float) -> tupl
         low, high = min(a1, a2), max(a1, a2)
         if low <= 0.0 <= high:
             return 0.0, 1.0
-        if low > 0.0 and low <= 0.5 * math.pi and _earlier(math.sin(low), math.cos(low), best_s, best_c):
-            return math.sin(low), math.cos(low)
+        if 0.0 < low <= 0.5 * math.pi:
+            s, c = math.sin(low), math.cos(low)
+            if _earlier(s, c, best_s, best_c):
+                return s, c
         return best_s, best_c
     if (x1 > 0.0) != (x2 > 0.0):  # the ellipse is seen across +z2 (or across -z2, as before)
         return 0.0, 1.0
