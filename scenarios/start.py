@@ -338,7 +338,11 @@ def _unreachable(
     (:mod:`fingerflow.robots.grasp_reach`; on 5 joints an isolated posture, which a place may
     lack though it lies within the arm's length); tested where ``hold_check`` (the draw's, for the
     kinds that place the object anew each trial: one that stands at one place is checked once,
-    :func:`_check_grasp_reach`)."""
+    :func:`_check_grasp_reach`), at the start place and at the kind's ``Placement.also_held``:
+    an object that moves is in that space where it moves about (the swinging bottle swings about
+    its rest under the anchor; before 0.22.0 only its start was checked, and 13 of the 50
+    swinging-bottle starts of seed 0 swung about a rest where the arm cannot hold it: behind the
+    shoulder, a hand's width in front of it, across the body or at the arm's length)."""
     placed_by = "setup.table_centre and setup.grid_span" if scenario.kind == "tabletop" else "setup.start_distance"
     bottle = placed.bottle
     if float(np.linalg.norm(np.asarray(bottle.position) - shoulder)) > reach:
@@ -350,6 +354,12 @@ def _unreachable(
                 "the arm cannot hold the object at the grasp pose there within its limits "
                 f"({placed_by}, or controller.finger_flow.desired_rotation)"
             )
+        for centre, where in placed.also_held:
+            if _grasp_posture_at(robot, scenario, np.asarray(centre), axis) is None:
+                return (
+                    f"the arm cannot hold the object at the grasp pose {where} within its limits "
+                    f"({placed_by}, or controller.finger_flow.desired_rotation)"
+                )
     scene = Scene(table=placed.table, bottle=bottle, **placed.scene_options)
     if not _clear_start(robot.spec, scene, q, scenario.tracker.min_visible):
         return "hand not clear of the scene, below the table's top or object out of view"

@@ -38,7 +38,9 @@ class Placement:
     ``table`` (if any), with its initial velocity [m/s], the scripted pushes ``(t [s], Δv
     [m/s])``, the holder's waypoints ``(t [s], position [m])``, extra scene options, and the
     start side when the kind decides it (the tabletop: the hand's side facing the table's
-    object)."""
+    object), and ``also_held``: other centres [m] (world) the object moves about at which the
+    arm must be able to hold it too (the swinging bottle's rest under its anchor, the middle of
+    its swing), each with the fields that put it there."""
 
     bottle: GraspObject
     table: Table | None = None
@@ -47,6 +49,7 @@ class Placement:
     holder_path: list[tuple[float, FloatArray]] = field(default_factory=list)
     scene_options: dict[str, Any] = field(default_factory=dict)
     side: str | None = None
+    also_held: tuple[tuple[FloatArray, str], ...] = ()
 
 
 def object_in_world(hand: FloatArray, x_hand: FloatArray) -> FloatArray:

@@ -43,7 +43,10 @@ class Handover(Task):
         if not 0.7 < centre[2] < 1.5:
             return "object not 0.7-1.5 m above the floor (setup.start_distance)"
         return Placement(
-            bottle=replace(bottle, position=tuple(centre)), holder_path=path, scene_options={"holder": True}
+            bottle=replace(bottle, position=tuple(centre)),
+            holder_path=path,
+            scene_options={"holder": True},
+            also_held=((goal, "where the human brings it, 8 cm in front of the start hand's x*"),),
         )
 
     def disturb(self, episode: Episode, t: float, speed: float, confirmed: float | None) -> None:

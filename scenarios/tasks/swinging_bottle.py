@@ -4,7 +4,11 @@ grasp is confirmed; then the pushes stop and, ``release_delay`` later, the rope 
 The experiment ends in the grasp (the paper restarts after each one, Sec. 6.2); the pour that
 follows checks the grip, and a rope still hooked to its anchor 0.5 m above the bottle would
 pull the bottle out of a hand moving to the pouring posture (docs/results.md, version 0.8.0),
-as the handover's human lets go of the bottle (scenarios/tasks/handover.py)."""
+as the handover's human lets go of the bottle (scenarios/tasks/handover.py).
+
+The bottle starts where the arm can hold it at the grasp pose, and so does its rest under the
+anchor, about which it swings (``Placement.also_held``; Sec. 6: "always within the reachable
+space of the robot")."""
 
 from __future__ import annotations
 
@@ -41,13 +45,11 @@ class SwingingBottle(Task):
             pushes.append((t, kick / np.linalg.norm(kick) * rng.uniform(0.2, 1.0) * setup["max_speed"]))
         if not 0.7 < centre[2] < 1.5:
             return "object not 0.7-1.5 m above the floor (setup.start_distance)"
-        hung = replace(
-            bottle,
-            position=tuple(centre),
-            rope_anchor=tuple(anchor),
-            rope_length=float(np.linalg.norm(anchor - top)),
-        )
-        return Placement(bottle=hung, pushes=pushes)
+        length = float(np.linalg.norm(anchor - top))
+        hung = replace(bottle, position=tuple(centre), rope_anchor=tuple(anchor), rope_length=length)
+        # the middle of its swing: the rest under the anchor, where the rope hangs straight
+        rest = anchor - np.array([0.0, 0.0, length + bottle.height / 2])
+        return Placement(bottle=hung, pushes=pushes, also_held=((rest, "where it hangs at rest: setup.rope_length"),))
 
     def disturb(self, episode: Episode, t: float, speed: float, confirmed: float | None) -> None:
         scenario = episode.scenario

@@ -318,6 +318,47 @@ def test_a_drawn_object_lies_where_the_arm_can_hold_it_at_the_grasp_pose(tmp_pat
         draw_setup(far, 0, robot, tries=20)
 
 
+@pytest.mark.parametrize(
+    ("kind", "trial", "before"),
+    [("swinging_bottle", 45, (-0.15, -0.58, 1.30)), ("handover", 36, (0.11, -0.07, 0.86))],
+)
+def test_a_moving_object_moves_about_where_the_arm_can_hold_it(
+    kind: str, trial: int, before: tuple[float, ...]
+) -> None:
+    """Sec. 6's "always within the reachable space of the robot" for an object that moves: the
+    arm must hold it at the grasp pose where it moves about, too (``Placement.also_held``): the
+    swinging bottle's rest under its anchor, the place the handover's human brings it to. Before
+    0.22.0 only the start was checked: the shipped swinging bottle's trial 45 (seed 0) swung about
+    a rest behind the shoulder, the handover's trial 36 was brought 86 cm above the floor at the
+    chest, where the 5 joints have no such posture (both lost); now redrawn. Without the check
+    (``fingerflow pose``'s places) they stand where the kind put them."""
+    from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
+    from fingerflow.robots.pinocchio_model import PinocchioRobot
+    from fingerflow.scenarios.start import draw_setup
+
+    scenario = scenario_from_dict(load_mapping(SHIPPED[kind]), SHIPPED[kind].parent, kind)
+    robot = PinocchioRobot(scenario.robot)
+    params = scenario.controller.finger_flow
+    x_star = np.array([0.0, 0.0, params.flow.attractor_height])
+
+    def moves_about(hold_check: bool) -> np.ndarray:
+        setup = draw_setup(scenario, trial, robot, hold_check=hold_check)
+        bottle = setup.scene.bottle
+        assert bottle is not None
+        if kind == "handover":
+            goal: np.ndarray = np.mean([target for _, target in setup.holder_path], axis=0)
+            return goal
+        assert bottle.rope_anchor is not None and bottle.rope_length is not None
+        rest: np.ndarray = np.asarray(bottle.rope_anchor) - [0.0, 0.0, bottle.rope_length + bottle.height / 2]
+        return rest
+
+    checked, unchecked = moves_about(True), moves_about(False)
+    assert np.allclose(unchecked, before, atol=0.01)
+    assert np.linalg.norm(checked - unchecked) > 0.05
+    upright = np.array([0.0, 0.0, 1.0])
+    assert grasp_posture(robot, checked, upright, x_star, params.desired_rotation, solver_starts(robot, 6))
+
+
 def test_an_experiment_starts_the_arm_inside_its_limits() -> None:
     """Issue 14: no start posture begins on a limit. The experiments' arm is drawn around home
     and clipped START_MARGIN inside the limits: the tabletop's trials 3, 12 and 18 (seed 0),
