@@ -9,9 +9,11 @@ centre ``c`` [m] and ``ᴴR_d e_3`` (the object's axis in ``{H}``) on the object
     r(q) = [ (p_H(q) + R_H(q) x* - c) / σ ;  R_H(q) ᴴR_d e_3 - a ] = 0          (σ = 0.5 mm)
 
 On a 5-joint arm (footnote 6) these are five equations in five unknowns: the grasp posture
-is isolated, and it may lie outside the joint limits or not exist at all. A start from which
-the arm cannot hold the object at the grasp pose within its limits tests the arm, not the
-method; :func:`grasp_posture` says which (the scenarios' start draw uses it).
+is isolated, and it may lie outside the joint limits, put the arm into the robot's own body
+(the forearm in the torso, a bottle a hand's width in front of the chest), or not exist at all.
+A start from which the arm cannot hold the object at the grasp pose within its limits and clear
+of its body tests the arm, not the method; :func:`grasp_posture` says which (the scenarios'
+start draw uses it; the body since 0.22.0).
 
 Where the posture is found it may still be singular for the task: at the border of the
 places where the arm can hold the object at this pose, the 5x5 task Jacobian
@@ -73,9 +75,11 @@ def grasp_posture(
     starts: list[FloatArray],
 ) -> GraspPosture | None:
     """Of the grasp postures found from ``starts`` (active joints [rad]), the one farthest from
-    the limits; ``None`` if none reaches the residual's tolerance within the limits. ``centre``
-    [m] and the unit ``axis`` are the object's in the world, ``attractor`` is ``x*`` [m] in
-    ``{H}``, ``desired_rotation`` ``ᴴR_d``."""
+    the limits; ``None`` if none reaches the residual's tolerance within the limits with the arm
+    and hand clear of the robot's own body (:meth:`PinocchioRobot.body_gap` ≥ 0: a posture with
+    the forearm in the torso is not one the arm can take). ``centre`` [m] and the unit ``axis``
+    are the object's in the world, ``attractor`` is ``x*`` [m] in ``{H}``, ``desired_rotation``
+    ``ᴴR_d``."""
     spec = robot.spec
     n = len(spec.arm_active)
     lim = robot.limits()
@@ -95,8 +99,8 @@ def grasp_posture(
         fit = least_squares(residual, np.clip(start, lower, upper), bounds=(lower, upper))
         if float(np.linalg.norm(fit.fun)) < TOLERANCE:
             margin = float(np.min(np.minimum(fit.x - lower, upper - fit.x)))
-            if best is None or margin > best.margin:
-                q_full[:n] = fit.x
+            q_full[:n] = fit.x
+            if (best is None or margin > best.margin) and robot.body_gap(q_full) >= 0.0:
                 best = GraspPosture(
                     q=fit.x, margin=margin, conditioning=task_conditioning(robot, q_full, x_star, axis_hand)
                 )

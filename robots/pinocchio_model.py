@@ -8,6 +8,7 @@ this module maps between them.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,6 +92,7 @@ class PinocchioRobot:
         fingers = [model.getJointId(n) for n in spec.finger_joints]
         self.arm = _Chain(pin.buildReducedModel(model, fingers, reference), spec.arm_joints)
         self._arm_frames: dict[str, int] = {}
+        self._body_pairs: tuple[pin.GeometryModel, pin.GeometryData] | None = None
 
     @property
     def nq_full(self) -> int:
@@ -189,3 +191,42 @@ class PinocchioRobot:
             link = self.full.model.frames[geom.parentFrame].name
             out.append((link, data.oMg[i].homogeneous.copy()))
         return out
+
+    def body_gap(self, q_full: FloatArray) -> float:
+        """The smallest distance [m] at ``q_full`` between the geometry the joints move (arm,
+        hand) and the robot's fixed body (the collision geometry on no joint: torso, head),
+        negative where they overlap (coal's penetration depth); over the pairs whose distance the
+        joints change (a sphere at the shoulder's centre keeps its own), ``inf`` if none."""
+        if self._body_pairs is None:
+            self._body_pairs = self._moving_body_pairs()
+        geometry, data = self._body_pairs
+        if not geometry.collisionPairs:
+            return math.inf
+        q = self.full.to_pin(as_array("q_full", q_full, (self.nq_full,)))
+        pin.computeDistances(self.full.model, self.full.data, geometry, data, q)
+        return float(min(result.min_distance for result in data.distanceResults))
+
+    def _moving_body_pairs(self, samples: int = 8) -> tuple[pin.GeometryModel, pin.GeometryData]:
+        """The (moving, fixed) collision pairs of :meth:`body_gap`: every such pair, kept where
+        its distance differs over a few fixed configurations within the limits."""
+        geometry = load_geometry(self.spec, self.full.model, pin.GeometryType.COLLISION)
+        objects = geometry.geometryObjects
+        fixed = [i for i, g in enumerate(objects) if g.parentJoint == 0]
+        moving = [i for i, g in enumerate(objects) if g.parentJoint != 0]
+        for a in moving:
+            for b in fixed:
+                geometry.addCollisionPair(pin.CollisionPair(a, b))
+        data = pin.GeometryData(geometry)
+        lim = self.full.limits
+        lower, upper = np.maximum(lim.lower, -3.0), np.minimum(lim.upper, 3.0)
+        seen = []
+        for q in np.random.default_rng(0).uniform(lower, upper, (samples, len(lower))):
+            pin.computeDistances(self.full.model, self.full.data, geometry, data, self.full.to_pin(q))
+            seen.append([result.min_distance for result in data.distanceResults])
+        pairs = list(geometry.collisionPairs)
+        changing = np.ptp(np.array(seen), axis=0) > 1e-9
+        geometry.removeAllCollisionPairs()
+        for pair, keep in zip(pairs, changing, strict=True):
+            if keep:
+                geometry.addCollisionPair(pin.CollisionPair(pair.first, pair.second))
+        return geometry, pin.GeometryData(geometry)

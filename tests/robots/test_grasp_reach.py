@@ -102,3 +102,26 @@ def test_the_bottles_spin_is_the_one_the_cage_admits_and_the_arm_holds_best_belo
     assert own.conditioning > 0.04 and robots.conditioning < 0.005, (own, robots)
     assert choose_grasp_spin(reaches) == own
     assert choose_grasp_spin([by_spin[-20.0], by_spin[-5.0]]) is None
+
+
+def test_a_grasp_posture_keeps_the_arm_clear_of_the_robots_own_body(neodavid: RobotSpec) -> None:
+    """A bottle on the tabletop's 0.9 m table at (0.15, 0.05) m, a hand's width in front of the
+    chest: the grasp posture within the limits there puts the forearm 3 cm into the torso, so
+    the arm cannot take it (before 0.22.0 the tabletop's trials 24 and 45, seed 0, started there
+    and stalled with the forearm pressed on the torso, at the joints of the last line below); a
+    place on the same table farther out keeps its posture. The body gap is positive with the arm
+    at home, hanging beside the torso."""
+    robot = PinocchioRobot(neodavid)
+    assert 0.005 < robot.body_gap(neodavid.home()) < 0.05
+    scenario = load_scenario("scenarios/tabletop.yaml")
+    params = scenario.controller.finger_flow
+    x_star = np.array([0.0, 0.0, params.flow.attractor_height])
+    rotation, starts = params.desired_rotation, solver_starts(robot, 6)
+    assert grasp_posture(robot, np.array([0.15, 0.05, 1.05]), UP, x_star, rotation, starts) is None
+    held = grasp_posture(robot, np.array([0.45, -0.025, 1.05]), UP, x_star, rotation, starts)
+    assert held is not None
+    q = neodavid.home()
+    q[: len(held.q)] = held.q
+    assert robot.body_gap(q) >= 0.0
+    q[:5] = [-0.066, 0.115, 0.661, 1.594, 0.096]  # trial 45's arm 3 s in, stalled on the torso
+    assert -0.01 < robot.body_gap(q) < 0.0  # in MuJoCo the forearm 3 mm into it, pressing 690 N
