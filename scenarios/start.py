@@ -279,7 +279,7 @@ def _check_grasp_reach(robot: PinocchioRobot, scenario: Scenario, centre: FloatA
         raise ValueError(
             f"scenario {scenario.name!r}: setup.object_centre {centre.tolist()}: the arm cannot hold the upright "
             "object there at the grasp pose (x*, the axis of controller.finger_flow.desired_rotation) within its "
-            "joint limits"
+            "joint limits and clear of its body"
         )
     if support is not None:
         clear = support_clearance(robot, found.q, support, scenario.controller.finger_flow.power_grasp)
@@ -351,14 +351,14 @@ def _unreachable(
         axis = np.asarray(bottle.orientation)[:, 2]
         if _grasp_posture_at(robot, scenario, np.asarray(bottle.position), axis) is None:
             return (
-                "the arm cannot hold the object at the grasp pose there within its limits "
-                f"({placed_by}, or controller.finger_flow.desired_rotation)"
+                "the arm cannot hold the object at the grasp pose there within its limits and clear of "
+                f"its body ({placed_by}, or controller.finger_flow.desired_rotation)"
             )
         for centre, where in placed.also_held:
             if _grasp_posture_at(robot, scenario, np.asarray(centre), axis) is None:
                 return (
-                    f"the arm cannot hold the object at the grasp pose {where} within its limits "
-                    f"({placed_by}, or controller.finger_flow.desired_rotation)"
+                    f"the arm cannot hold the object at the grasp pose {where} within its limits and "
+                    f"clear of its body ({placed_by}, or controller.finger_flow.desired_rotation)"
                 )
     scene = Scene(table=placed.table, bottle=bottle, **placed.scene_options)
     if not _clear_start(robot.spec, scene, q, scenario.tracker.min_visible):
