@@ -349,12 +349,7 @@ def _unreachable(
         return f"object beyond the arm's reach of {reach:.2f} m ({placed_by})"
     if hold_check:
         axis = np.asarray(bottle.orientation)[:, 2]
-        if _grasp_posture_at(robot, scenario, np.asarray(bottle.position), axis) is None:
-            return (
-                "the arm cannot hold the object at the grasp pose there within its limits and clear of "
-                f"its body ({placed_by}, or controller.finger_flow.desired_rotation)"
-            )
-        for centre, where in placed.also_held:
+        for centre, where in ((np.asarray(bottle.position), "there"), *placed.also_held):
             if _grasp_posture_at(robot, scenario, np.asarray(centre), axis) is None:
                 return (
                     f"the arm cannot hold the object at the grasp pose {where} within its limits and "
