@@ -112,6 +112,11 @@ class SequenceParams:
 
     Attributes:
         torque_min: ``τ_min`` [N m], the external torque a finger joint must feel.
+        torque_direction: how a joint feels it (:func:`fingerflow.fingers.engaged`):
+            ``"closing"``, the torque resists the joint's closing (Sec. 6's signed
+            ``τ_ext ≥ τ_min``; what an object held in the hand does), or ``"any"``, its
+            magnitude (0.22.0's reading, which also counts the back of a finger pressed on
+            an object held in front of it).
         joints_min: ``n_c``, how many finger joints must feel it.
         hold_time: how long [s] the condition must hold without a break (paper: 1 s).
         break_time: the longest break [s] that does not restart it (ours; paper: 0).
@@ -126,6 +131,7 @@ class SequenceParams:
     """
 
     torque_min: float
+    torque_direction: str
     joints_min: int
     hold_time: float
     break_time: float
@@ -168,6 +174,7 @@ class SequenceParams:
         try:
             params = SequenceParams(
                 **fields,
+                torque_direction=f.raw("torque_direction"),
                 pour_posture=pour,
                 place_posture=place,
                 posture_gain=gain,
@@ -189,7 +196,13 @@ class SequenceParams:
             object.__setattr__(self, name, value)
         if np.any(np.asarray(self.posture_gain) <= 0):
             raise ConfigError(f"posture_gain: every entry must be > 0, got {list(self.posture_gain)}")
+        if self.torque_direction not in TORQUE_DIRECTIONS:
+            raise ConfigError(
+                f"torque_direction: must be one of {list(TORQUE_DIRECTIONS)}, got {self.torque_direction!r}"
+            )
 
+
+TORQUE_DIRECTIONS = ("closing", "any")  # SequenceParams.torque_direction
 
 # (minimum, exclusive) of each number of SequenceParams
 _SEQUENCE_BOUNDS: dict[str, tuple[float, bool]] = {

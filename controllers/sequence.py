@@ -23,6 +23,7 @@ from fingerflow.controllers.params import SequenceParams
 from fingerflow.controllers.pouring import PostureMotion
 
 from fingerflow._checks import FloatArray
+from fingerflow.fingers import closing_direction
 
 
 class Phase(Enum):
@@ -60,6 +61,7 @@ class GraspSequence:
 
     params: SequenceParams
     hand_cage: FloatArray
+    power_grasp: FloatArray  # q_{f,d}: with the cage, the way each finger joint closes
     motion: Motion | None = None  # after the grasp; default: the arm's Eq. (D.1) with the params
     phase: Phase = Phase.APPROACH
     log: list[tuple[float, str]] = field(default_factory=list)
@@ -68,7 +70,10 @@ class GraspSequence:
         p = self.params
         if self.motion is None:
             self.motion = PostureMotion(p.pour_posture, p.place_posture, p.posture_gain, p.blend_time)
-        self.confirmation = GraspConfirmation(p.torque_min, p.joints_min, p.hold_time, p.break_time)
+        closing = p.torque_direction == "closing"
+        #: the fingers' closing direction a joint's τ_ext must resist to count (None: its magnitude)
+        self.direction = closing_direction(self.hand_cage, self.power_grasp) if closing else None
+        self.confirmation = GraspConfirmation(p.torque_min, p.joints_min, p.hold_time, p.break_time, self.direction)
         self._since = 0.0
         self._grip: FloatArray | None = None  # finger targets held after confirmation
         self.log.append((0.0, Phase.APPROACH.value))

@@ -30,6 +30,30 @@ def finger_targets(epsilon: float, hand_cage: FloatArray, power_grasp: FloatArra
     return result
 
 
+def closing_direction(hand_cage: FloatArray, power_grasp: FloatArray) -> FloatArray:
+    """``d = sign(q_{f,d} - q_{f,o})``: the way each finger joint moves as Eq. (32) closes the
+    fingers from the hand cage to the power grasp (``+1``, ``-1``, or ``0`` for a joint that
+    does not move)."""
+    out: FloatArray = np.sign(np.asarray(power_grasp, dtype=np.float64) - np.asarray(hand_cage, dtype=np.float64))
+    return out
+
+
+def engaged(torques: FloatArray, torque_min: float, direction: FloatArray | None = None) -> np.ndarray:
+    """The finger joints that feel the object: Sec. 6's ``τ_{i,ext} ≥ τ_{i,min}`` (a mask).
+
+    With the closing ``direction`` ``d`` (:func:`closing_direction`), joint ``i`` counts when its
+    external torque ``τ_i`` [N m] resists its closing by at least ``τ_min`` [N m],
+    ``-d_i τ_i ≥ τ_min``: an object held in the hand pushes the closing fingers open, one
+    pressed on the back of a finger pushes it closed. A joint that does not move in the
+    closing (``d_i = 0``, a finger's abduction) has no closing to resist and counts by
+    ``|τ_i| ≥ τ_min``. Without ``direction`` every joint counts so (0.22.0's reading). NaN
+    never counts."""
+    tau = np.asarray(torques, dtype=np.float64)
+    if direction is None:
+        return np.abs(tau) >= torque_min
+    return np.where(direction == 0.0, np.abs(tau), -direction * tau) >= torque_min
+
+
 class ClosingFilter:
     """The closing ratio the fingers follow: ``ε`` of Eq. (33) through a first-order low-pass
     of time constant ``τ_ε`` [s], sampled at the control period ``Δt`` [s], and closing on

@@ -14,9 +14,10 @@ Gravity takes one of four directions in the object's frame:
 * ``across``: in the palm's plane, across the object's axis.
 
 Reported per direction: the normal force [N] of each hand link on the object once closed, the
-finger joints that feel it (``engaged``: the fewest joints with ``|τ_ext| ≥ τ_min`` at any
-control step of the hold's last half second, the count the grasp confirmation needs ``n_c`` of
-for a second, Sec. 6), the object's displacement in ``{H}`` [m] by the closing and by the lift
+finger joints that feel it (``engaged``: the fewest joints that feel ``τ_ext ≥ τ_min``,
+:func:`fingerflow.fingers.engaged` with the confirmation's ``torque_direction``, at any control
+step of the hold's last half second, the count the grasp confirmation needs ``n_c`` of for a
+second, Sec. 6), the object's displacement in ``{H}`` [m] by the closing and by the lift
 and carry, and ``held`` (within 8 cm of ``x*`` at the end, a trial's ``held``).
 """
 
@@ -31,7 +32,7 @@ from fingerflow.robots.scene import GraspObject, Scene
 from fingerflow.robots.spec import RobotSpec
 
 from fingerflow._checks import FloatArray
-from fingerflow.fingers import finger_targets
+from fingerflow.fingers import closing_direction, engaged, finger_targets
 from fingerflow.params import FingerFlowParams
 
 GRAVITY_DIRECTIONS = ("axial", "out_of_palm", "into_palm", "across")
@@ -45,7 +46,7 @@ CARRY = (0.3, 1.0)  # 30 cm sideways at 0.3 m/s
 @dataclass(frozen=True)
 class GripReport:
     """One gravity direction: the links' normal forces [N] once closed, the finger joints
-    engaged through the hold's last half second (``|τ_ext| ≥ τ_min``), the object's
+    engaged through the hold's last half second (the fewest), the object's
     displacement in ``{H}`` [m] by the closing and by the lift and carry, and its distance
     from ``x*`` at the end [m]."""
 
@@ -91,10 +92,12 @@ def grip_check(
     gravity: str,
     power_grasp: FloatArray | None = None,
     torque_min: float = 0.1,
+    torque_direction: str = "closing",
 ) -> GripReport:
     """Close ``spec``'s fingers on ``bottle`` held at ``x*`` and ``ᴴR_d`` of ``params``, with
     world gravity along ``gravity`` in the object's frame; release, lift and carry.
-    ``torque_min`` [N m] is the confirmation's threshold (the paper's 0.1)."""
+    ``torque_min`` [N m] is the confirmation's threshold (the paper's 0.1) and
+    ``torque_direction`` how a joint feels it (``SequenceParams.torque_direction``)."""
     floating = spec.with_plant(mount="floating")
     grasp = params.power_grasp if power_grasp is None else np.asarray(power_grasp, dtype=float)
     rotation = object_rotation(params, gravity)
@@ -117,13 +120,14 @@ def grip_check(
         return out
 
     n_close, n_hold = round(CLOSE_S / dt), round((CLOSE_S + HOLD_S) / dt)
-    engaged = len(params.hand_cage)
+    n_engaged = len(params.hand_cage)
+    direction = closing_direction(params.hand_cage, grasp) if torque_direction == "closing" else None
     for k in range(n_hold):
         epsilon = min(1.0, (k + 1) / n_close)
         plant.step_hand(np.zeros(6), finger_targets(epsilon, params.hand_cage, grasp), steps)
         if k >= n_hold - round(ENGAGED_S / dt):
-            felt = np.abs(plant.finger_torques("bottle")) >= torque_min
-            engaged = min(engaged, int(np.count_nonzero(felt)))
+            felt = engaged(plant.finger_torques("bottle"), torque_min, direction)
+            n_engaged = min(n_engaged, int(np.count_nonzero(felt)))
     closed = in_hand()
     forces = _normal_forces(plant)
     plant.data.eq_active[plant.model.equality("hold").id] = 0
@@ -136,7 +140,7 @@ def grip_check(
     return GripReport(
         gravity=gravity,
         forces=forces,
-        engaged=engaged,
+        engaged=n_engaged,
         closing_shift_m=float(np.linalg.norm(closed - attractor)),
         carry_shift_m=float(np.linalg.norm(end - closed)),
         final_distance_m=float(np.linalg.norm(end - attractor)),
@@ -172,6 +176,7 @@ def choose_power_grasp_depth(
     torque_min: float = 0.1,
     joints_min: int = 6,
     margin: int = CONFIRMATION_MARGIN,
+    torque_direction: str = "closing",
 ) -> DepthChoice:
     """The power grasp's depth rule (ours): the fingers of a power grasp close *on* the object
     with a margin for the confirmation (Sec. 6: ``n_c`` joints with ``|τ_ext| ≥ τ_min`` for a
@@ -195,7 +200,7 @@ def choose_power_grasp_depth(
     for k in range(DEPTH_STEPS + 1):
         depth = k * DEPTH_STEP
         grasp = spec.deepened(params.power_grasp, depth)
-        reports = [grip_check(spec, bottle, params, g, grasp, torque_min) for g in GRAVITY_DIRECTIONS]
+        reports = [grip_check(spec, bottle, params, g, grasp, torque_min, torque_direction) for g in GRAVITY_DIRECTIONS]
         depths.append(depth)
         engaged.append(min(r.engaged for r in reports))
         held.append(sum(r.held for r in reports))

@@ -120,9 +120,16 @@ class FloatingCarrier:
     """The hand alone on a free joint, moved exactly along the commanded twist; it starts
     where the arm's start puts ``{H}``, so both carriers start from the same hand poses."""
 
-    def __init__(self, plant: Plant, robot: PinocchioRobot, params: SequenceParams, hand_cage: FloatArray) -> None:
+    def __init__(
+        self,
+        plant: Plant,
+        robot: PinocchioRobot,
+        params: SequenceParams,
+        hand_cage: FloatArray,
+        power_grasp: FloatArray,
+    ) -> None:
         self.plant, self.robot = plant, robot
-        self.sequence = GraspSequence(params, hand_cage, motion=LiftMotion(params.blend_time))
+        self.sequence = GraspSequence(params, hand_cage, power_grasp, motion=LiftMotion(params.blend_time))
         self._motion, self._fingers = np.zeros(6), plant.q_fingers()
 
     def reset(self, q_arm: FloatArray, fingers: FloatArray) -> None:
@@ -165,8 +172,10 @@ def make_carrier(
     ik: DifferentialIK,
     params: SequenceParams,
     hand_cage: FloatArray,
+    power_grasp: FloatArray,
 ) -> Carrier:
-    """The carrier of the plant's mount (``robot.mount``)."""
+    """The carrier of the plant's mount (``robot.mount``), its fingers closing from
+    ``hand_cage`` to ``power_grasp`` [rad]."""
     if plant.floating:
-        return FloatingCarrier(plant, robot, params, hand_cage)
-    return ArmCarrier(plant, robot, ik, GraspSequence(params, hand_cage))
+        return FloatingCarrier(plant, robot, params, hand_cage, power_grasp)
+    return ArmCarrier(plant, robot, ik, GraspSequence(params, hand_cage, power_grasp))

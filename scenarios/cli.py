@@ -102,8 +102,9 @@ def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
         # the rule deepens the robot's own power grasp, not the one already deepened for r_o
         base = scenario.controller.finger_flow.with_changes(power_grasp=robot.finger_flow.power_grasp)
         margin = CONFIRMATION_MARGIN if args.margin is None else args.margin
+        seq = scenario.sequence
         choice = choose_power_grasp_depth(
-            robot, scenario.bottle, base, scenario.sequence.torque_min, scenario.sequence.joints_min, margin
+            robot, scenario.bottle, base, seq.torque_min, seq.joints_min, margin, seq.torque_direction
         )
         out["margin_joints"] = margin
         for depth, engaged, held in zip(choice.depths, choice.engaged, choice.held, strict=True):
@@ -121,7 +122,7 @@ def cmd_grip(args: argparse.Namespace) -> dict[str, Any]:
     for gravity in GRAVITY_DIRECTIONS:
         report = grip_check(
             robot, scenario.bottle, scenario.controller.finger_flow, gravity,
-            torque_min=scenario.sequence.torque_min,
+            torque_min=scenario.sequence.torque_min, torque_direction=scenario.sequence.torque_direction,
         )  # fmt: skip
         out[gravity] = {
             "held": report.held,

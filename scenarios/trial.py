@@ -61,7 +61,7 @@ class Trial:
         self.plant = plant = Plant(scenario.robot, setup.scene)
         self.ff = ff = FingerFlow(scenario.controller.finger_flow)
         ik = DifferentialIK(robot, scenario.controller.ik, rate_hz=scenario.controller.rate_hz)
-        self.carrier = make_carrier(plant, robot, ik, scenario.sequence, ff.params.hand_cage)
+        self.carrier = make_carrier(plant, robot, ik, scenario.sequence, ff.params.hand_cage, ff.params.power_grasp)
         self.carrier.reset(setup.q_arm, scenario.robot.home_fingers)
         self.task = task_for(scenario.kind)
         self._bottle = plant.model.body("bottle").id
@@ -103,8 +103,9 @@ class Trial:
             seen = self._camera @ estimate.pose
             x = hand[:3, :3].T @ (seen[:3, 3] - hand[:3, 3])
             out = self._control(t, hand, x, hand[:3, :3].T @ seen[:3, :3], q_fingers, estimate.velocity)
+            sequence = self.scenario.sequence
             opposition = self._closing.hold is not None and felt(
-                torques, self._thumb, self.scenario.sequence.torque_min, self.ff.params.closing_hold_touch
+                torques, self._thumb, sequence.torque_min, self.ff.params.closing_hold_touch, carrier.sequence.direction
             )
             closing = self._closing.update(out.closing, opposition)
             # the step's own targets wherever the filter leaves ε as it is (the paper's law: every tick)

@@ -7,7 +7,7 @@ import pytest
 
 from fingerflow import FingerFlow
 from fingerflow._yaml import ConfigError
-from fingerflow.fingers import closing_ratio, finger_targets
+from fingerflow.fingers import closing_direction, closing_ratio, engaged, finger_targets
 
 
 def test_closing_ratio_is_eq_33(ff: FingerFlow, rng: np.random.Generator) -> None:
@@ -135,3 +135,23 @@ def test_the_closing_hold_is_a_checked_parameter_the_paper_leaves_off(ff: Finger
     for bad in (-0.5, "fast", float("inf")):
         with pytest.raises(ConfigError, match="closing_hold_rate"):
             shipped.with_changes(closing_hold_rate=bad)
+
+
+def test_closing_direction_is_the_sign_of_the_cage_to_the_power_grasp(ff: FingerFlow) -> None:
+    p = ff.params
+    d = closing_direction(p.hand_cage, p.power_grasp)
+    assert set(np.unique(d)) <= {-1.0, 0.0, 1.0}
+    moved = p.power_grasp != p.hand_cage
+    assert np.array_equal(d[moved], np.sign(p.power_grasp - p.hand_cage)[moved]) and np.all(d[~moved] == 0.0)
+    assert d[2] == 1.0  # the thumb's PIP flexes as the hand closes (Table D.9: 0 -> q_{f,d})
+
+
+def test_a_joint_is_engaged_by_a_torque_that_resists_its_closing() -> None:
+    """Sec. 6's signed ``τ_ext ≥ τ_min``: ``-d τ ≥ τ_min`` for a joint that closes (either way),
+    ``|τ| ≥ τ_min`` for one that does not move in the closing; NaN never counts."""
+    direction = np.array([1.0, -1.0, 0.0, 1.0])
+    resisting = np.array([-0.2, 0.2, 0.2, -0.05])
+    assert engaged(resisting, 0.1, direction).tolist() == [True, True, True, False]
+    assert engaged(-resisting, 0.1, direction).tolist() == [False, False, True, False]  # a press on the backs
+    assert engaged(-resisting, 0.1).tolist() == [True, True, True, False]  # without a direction: |τ|
+    assert not engaged(np.full(4, np.nan), 0.1, direction).any() and not engaged(np.full(4, np.nan), 0.1).any()

@@ -79,3 +79,23 @@ def test_the_holds_touch_is_opposition_or_any_finger() -> None:
     assert felt(tau, thumb, 0.1, "any") and not felt(tau, thumb, 0.1, "opposition")
     tau[9] = np.nan
     assert not touched(tau, 0.1)
+
+
+def test_a_press_on_the_backs_of_the_fingers_is_not_a_grasp() -> None:
+    """With the closing direction, a torque that closes the fingers further (an object held in
+    front of the hand, pressed on the backs of its fingers) engages no joint that closes; the
+    same torque resisting the closing confirms; without a direction both do (0.22.0)."""
+    direction = np.r_[np.ones(16), np.zeros(4)]  # the last four do not move in the closing
+    back, grip = np.r_[np.full(16, 0.3), np.zeros(4)], np.r_[np.full(16, -0.3), np.zeros(4)]
+    dt = 0.001
+
+    def confirmed(confirm: GraspConfirmation, torques: np.ndarray) -> bool:
+        return any(confirm.update(k * dt, torques) for k in range(1500))
+
+    assert not confirmed(GraspConfirmation(direction=direction), back)
+    assert confirmed(GraspConfirmation(direction=direction), grip)
+    assert confirmed(GraspConfirmation(), back) and confirmed(GraspConfirmation(), grip)
+    sideways = np.r_[np.zeros(14), np.full(6, 0.3)]  # four abductions and two closing joints pushed closed
+    assert not confirmed(GraspConfirmation(direction=direction), sideways)
+    assert not opposed(back, np.r_[np.ones(4, dtype=bool), np.zeros(16, dtype=bool)], 0.1, direction)
+    assert opposed(grip, np.r_[np.ones(4, dtype=bool), np.zeros(16, dtype=bool)], 0.1, direction)

@@ -7,7 +7,7 @@ from fingerflow.controllers.sequence import GraspSequence, Phase
 
 def _run(torque_of_t, seconds: float = 14.0):  # type: ignore[no-untyped-def]
     params = SequenceParams.default()
-    seq = GraspSequence(params, hand_cage=np.zeros(20))
+    seq = GraspSequence(params, hand_cage=np.zeros(20), power_grasp=np.ones(20))
     q = np.zeros(5)
     dt = 0.01
     phases = []
@@ -20,7 +20,7 @@ def _run(torque_of_t, seconds: float = 14.0):  # type: ignore[no-untyped-def]
 
 
 def test_approach_confirm_pour_place_reopen() -> None:
-    seq, q, phases = _run(lambda t: np.full(20, 0.2) if t >= 1.0 else np.zeros(20))
+    seq, q, phases = _run(lambda t: np.full(20, -0.2) if t >= 1.0 else np.zeros(20))
     names = [name for _, name in seq.log]
     assert names == ["approach", "contact", "pour", "place", "reopen"]
     times = dict((name, t) for t, name in seq.log)
@@ -33,7 +33,7 @@ def test_approach_confirm_pour_place_reopen() -> None:
 def test_a_slip_before_confirmation_keeps_approaching_then_recovers() -> None:
     def torque(t: float) -> np.ndarray:
         held = 1.0 <= t < 1.6 or t >= 3.0  # slips at 1.6 s, caught again at 3.0 s
-        return np.full(20, 0.2) if held else np.zeros(20)
+        return np.full(20, -0.2) if held else np.zeros(20)
 
     seq, _, phases = _run(torque)
     names = [name for _, name in seq.log]
