@@ -179,7 +179,7 @@ def choose_power_grasp_depth(
     torque_direction: str = "closing",
 ) -> DepthChoice:
     """The power grasp's depth rule (ours): the fingers of a power grasp close *on* the object
-    with a margin for the confirmation (Sec. 6: ``n_c`` joints with ``|τ_ext| ≥ τ_min`` for a
+    with a margin for the confirmation (Sec. 6: ``n_c`` joints with ``τ_ext ≥ τ_min`` for a
     second). From ``q_{f,d}``, deepen the metacarpal flexion of the fingers but the thumb in
     steps of ``DEPTH_STEP`` to the first depth at which the fewest joints engaged over the four
     gravity directions (:func:`grip_check`) are at least ``n_c + margin`` and ``bottle`` is held

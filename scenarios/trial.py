@@ -103,9 +103,10 @@ class Trial:
             seen = self._camera @ estimate.pose
             x = hand[:3, :3].T @ (seen[:3, 3] - hand[:3, 3])
             out = self._control(t, hand, x, hand[:3, :3].T @ seen[:3, :3], q_fingers, estimate.velocity)
-            sequence = self.scenario.sequence
+            # the hold (ours) feels |τ_ext|, as it was measured; the confirmation's closing
+            # direction here lost one handover of 100 and won none (docs/results.md, 0.23.0)
             opposition = self._closing.hold is not None and felt(
-                torques, self._thumb, sequence.torque_min, self.ff.params.closing_hold_touch, carrier.sequence.direction
+                torques, self._thumb, self.scenario.sequence.torque_min, self.ff.params.closing_hold_touch
             )
             closing = self._closing.update(out.closing, opposition)
             # the step's own targets wherever the filter leaves ε as it is (the paper's law: every tick)

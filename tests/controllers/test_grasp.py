@@ -52,7 +52,8 @@ def test_a_break_no_longer_than_break_time_keeps_the_timer() -> None:
 
 
 def test_opposition_needs_the_thumb_and_another_finger() -> None:
-    """``o``: a thumb joint and a joint of another finger both at ``|τ_ext| ≥ τ_min``."""
+    """``o``: a thumb joint and a joint of another finger both at ``|τ_ext| ≥ τ_min`` (no
+    closing direction given)."""
     thumb = np.array([True] * 4 + [False] * 16)
     tau = np.zeros(20)
     assert not opposed(tau, thumb, 0.1)
@@ -69,7 +70,8 @@ def test_opposition_needs_the_thumb_and_another_finger() -> None:
 
 def test_the_holds_touch_is_opposition_or_any_finger() -> None:
     """``closing_hold_touch``: ``opposition`` needs the thumb and another finger, ``any`` one
-    joint of any finger at ``|τ_ext| ≥ τ_min``; NaN never counts for either."""
+    joint of any finger at ``|τ_ext| ≥ τ_min`` (no closing direction given); NaN never counts
+    for either."""
     thumb = np.array([True] * 4 + [False] * 16)
     tau = np.zeros(20)
     assert not touched(tau, 0.1) and not felt(tau, thumb, 0.1, "any")

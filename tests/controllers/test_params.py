@@ -12,6 +12,7 @@ from fingerflow._yaml import ConfigError
 def test_defaults_are_the_papers() -> None:
     seq = SequenceParams.default()
     assert seq.torque_min == 0.1 and seq.joints_min == 6 and seq.hold_time == 1.0  # Sec. 6, Table D.10
+    assert seq.torque_direction == "closing"  # Sec. 6's signed τ_ext ≥ τ_min
     assert np.allclose(np.rad2deg(seq.pour_posture), [25, 40, -10, 70, -60])
     assert np.allclose(np.rad2deg(seq.place_posture), [25, 40, -10, 70, 40])
     assert IKParams.default().solver == "active_set"
@@ -24,6 +25,7 @@ def test_bad_fields_are_named() -> None:
         IKParams.from_dict({"gain": 1})
     data = {
         "torque_min": 0.1,
+        "torque_direction": "closing",
         "joints_min": 6.5,
         "hold_time": 1,
         "break_time": 0,
@@ -72,6 +74,7 @@ def test_the_sequence_parameters_check_themselves() -> None:
         ({"torque_min": 0.0}, r"torque_min: must be > 0.0, got 0.0$"),
         ({"joints_min": 6.5}, r"joints_min: must be a whole number, got 6.5$"),
         ({"posture_gain": np.zeros(5)}, r"posture_gain: every entry must be > 0"),
+        ({"torque_direction": "sideways"}, r"torque_direction: must be one of \['closing', 'any'\], got 'sideways'$"),
     ):
         with pytest.raises(ConfigError, match=rf"^{message}"):
             dataclasses.replace(seq, **changes)

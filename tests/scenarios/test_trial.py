@@ -132,6 +132,33 @@ def test_the_closing_hold_closes_the_fingers_on_what_thumb_and_finger_feel(tmp_p
     assert held > 10  # ticks on which the law alone would have reopened the fingers
 
 
+@pytest.mark.parametrize("direction", ["any", "closing"])
+def test_the_backs_of_the_fingers_on_a_held_bottle_are_no_grasp(direction: str, tmp_path: Path) -> None:
+    """The handover's trial 15 (seed 0): the human holds the bottle in front of the hand, and the
+    index, middle and ring fingers press on it with their backs from 1.6 s on (their τ_ext
+    closes them further; the thumb feels nothing). Counting ``|τ_ext|`` (``any``, 0.22.0)
+    confirms that as a power grasp a second later, the object 14 cm from ``x*``, and the
+    human lets go; counting only torques that resist the closing (``closing``, the default)
+    keeps approaching (the trial then grasps at 6.9 s)."""
+    from fingerflow.controllers.sequence import Phase
+    from fingerflow.scenarios.trial import Trial
+
+    data = {**load_mapping(SHIPPED["handover"]), "duration": 3.0, "seed": 0}
+    scenario = scenario_from_dict({**data, "sequence": {"torque_direction": direction}}, tmp_path)
+    assert scenario.sequence.torque_direction == direction
+    run = Trial(scenario, 15)
+    confirmed = None
+    while run.plant.time < 3.0 and confirmed is None:
+        tick = run.tick()
+        if tick.phase is not Phase.APPROACH:
+            confirmed = float(np.linalg.norm(tick.x_true - run.ff.attractor))
+        run.carrier.step(run.per_tick)
+    if direction == "any":
+        assert confirmed is not None and confirmed > 0.08
+    else:
+        assert confirmed is None
+
+
 def test_every_rung_of_the_ladder_starts_from_the_same_hand_pose(tmp_path: Path) -> None:
     """The ladder's rungs (robot.mount, robot.arm_tracking, tracker.perfect) change what carries
     the hand and what it sees, never the start: the first recorded {H} and object poses agree;
