@@ -18,32 +18,28 @@ from fingerflow._checks import FloatArray
 from fingerflow.fingers import engaged
 
 
-def opposed(torques: FloatArray, thumb: np.ndarray, torque_min: float, direction: FloatArray | None = None) -> bool:
+def opposed(torques: FloatArray, thumb: np.ndarray, torque_min: float) -> bool:
     """``o``: the object is felt between the thumb and a finger, a joint of the thumb
-    (``thumb``, a mask of the finger-joint vector) and a joint of another finger both engaged
-    (:func:`fingerflow.fingers.engaged` at ``τ_min`` [N m], the confirmation's threshold, and
-    the closing ``direction``). What :class:`fingerflow.fingers.ClosingFilter` holds ``ε`` on;
-    NaN never counts."""
-    felt = engaged(torques, torque_min, direction)
+    (``thumb``, a mask of the finger-joint vector) and a joint of another finger both with
+    ``|τ_ext| ≥ τ_min`` [N m] (the confirmation's threshold; the closing hold is measured with
+    the magnitude, :func:`fingerflow.fingers.engaged` without a direction). What
+    :class:`fingerflow.fingers.ClosingFilter` holds ``ε`` on; NaN never counts."""
+    felt = engaged(torques, torque_min)
     if not felt.any():  # most ticks: nothing felt
         return False
     return bool(felt[thumb].any() and felt[~thumb].any())
 
 
-def touched(torques: FloatArray, torque_min: float, direction: FloatArray | None = None) -> bool:
-    """A joint of any finger engaged (:func:`fingerflow.fingers.engaged`): the object is felt
-    at all (the hold's ``closing_hold_touch: any``); NaN never counts."""
-    return bool(engaged(torques, torque_min, direction).any())
+def touched(torques: FloatArray, torque_min: float) -> bool:
+    """A joint of any finger with ``|τ_ext| ≥ τ_min`` [N m]: the object is felt at all (the
+    hold's ``closing_hold_touch: any``); NaN never counts."""
+    return bool(engaged(torques, torque_min).any())
 
 
-def felt(
-    torques: FloatArray, thumb: np.ndarray, torque_min: float, touch: str, direction: FloatArray | None = None
-) -> bool:
+def felt(torques: FloatArray, thumb: np.ndarray, torque_min: float, touch: str) -> bool:
     """What the closing hold holds ``ε`` on (``closing_hold_touch``): :func:`opposed` for
     ``"opposition"``, :func:`touched` for ``"any"``."""
-    if touch == "opposition":
-        return opposed(torques, thumb, torque_min, direction)
-    return touched(torques, torque_min, direction)
+    return opposed(torques, thumb, torque_min) if touch == "opposition" else touched(torques, torque_min)
 
 
 class GraspConfirmation:

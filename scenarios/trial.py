@@ -104,7 +104,7 @@ class Trial:
             x = hand[:3, :3].T @ (seen[:3, 3] - hand[:3, 3])
             out = self._control(t, hand, x, hand[:3, :3].T @ seen[:3, :3], q_fingers, estimate.velocity)
             # the hold (ours) feels |τ_ext|, as it was measured; the confirmation's closing
-            # direction here lost one handover of 100 and won none (docs/results.md, 0.23.0)
+            # direction here lost one handover and won nothing (docs/results.md, 0.23.0)
             opposition = self._closing.hold is not None and felt(
                 torques, self._thumb, self.scenario.sequence.torque_min, self.ff.params.closing_hold_touch
             )

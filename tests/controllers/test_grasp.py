@@ -52,8 +52,7 @@ def test_a_break_no_longer_than_break_time_keeps_the_timer() -> None:
 
 
 def test_opposition_needs_the_thumb_and_another_finger() -> None:
-    """``o``: a thumb joint and a joint of another finger both at ``|τ_ext| ≥ τ_min`` (no
-    closing direction given)."""
+    """``o``: a thumb joint and a joint of another finger both at ``|τ_ext| ≥ τ_min``."""
     thumb = np.array([True] * 4 + [False] * 16)
     tau = np.zeros(20)
     assert not opposed(tau, thumb, 0.1)
@@ -70,8 +69,7 @@ def test_opposition_needs_the_thumb_and_another_finger() -> None:
 
 def test_the_holds_touch_is_opposition_or_any_finger() -> None:
     """``closing_hold_touch``: ``opposition`` needs the thumb and another finger, ``any`` one
-    joint of any finger at ``|τ_ext| ≥ τ_min`` (no closing direction given); NaN never counts
-    for either."""
+    joint of any finger at ``|τ_ext| ≥ τ_min``; NaN never counts for either."""
     thumb = np.array([True] * 4 + [False] * 16)
     tau = np.zeros(20)
     assert not touched(tau, 0.1) and not felt(tau, thumb, 0.1, "any")
@@ -99,5 +97,3 @@ def test_a_press_on_the_backs_of_the_fingers_is_not_a_grasp() -> None:
     assert confirmed(GraspConfirmation(), back) and confirmed(GraspConfirmation(), grip)
     sideways = np.r_[np.zeros(14), np.full(6, 0.3)]  # four abductions and two closing joints pushed closed
     assert not confirmed(GraspConfirmation(direction=direction), sideways)
-    assert not opposed(back, np.r_[np.ones(4, dtype=bool), np.zeros(16, dtype=bool)], 0.1, direction)
-    assert opposed(grip, np.r_[np.ones(4, dtype=bool), np.zeros(16, dtype=bool)], 0.1, direction)
