@@ -70,10 +70,9 @@ class GraspSequence:
         p = self.params
         if self.motion is None:
             self.motion = PostureMotion(p.pour_posture, p.place_posture, p.posture_gain, p.blend_time)
-        closing = p.torque_direction == "closing"
-        #: the fingers' closing direction a joint's τ_ext must resist to count (None: its magnitude)
-        self.direction = closing_direction(self.hand_cage, self.power_grasp) if closing else None
-        self.confirmation = GraspConfirmation(p.torque_min, p.joints_min, p.hold_time, p.break_time, self.direction)
+        # the closing direction a joint's τ_ext must resist to count (None: its magnitude)
+        direction = closing_direction(self.hand_cage, self.power_grasp) if p.torque_direction == "closing" else None
+        self.confirmation = GraspConfirmation(p.torque_min, p.joints_min, p.hold_time, p.break_time, direction)
         self._since = 0.0
         self._grip: FloatArray | None = None  # finger targets held after confirmation
         self.log.append((0.0, Phase.APPROACH.value))
