@@ -21,10 +21,15 @@ the QP on ``W`` and ``p`` is rounding) and every working inequality's multiplier
 is optimal (the KKT conditions); a negative one leaves ``W``. Otherwise ``x`` moves along ``p``
 to the first inequality it would cross, which joins ``W``: it is independent of ``W``'s rows
 (``aᵢᵀ p > 0`` while ``A_W p = 0``), so the system stays regular as long as ``A`` has full row
-rank. Each system (at most ``n + m + n_ineq`` unknowns) is solved by Gaussian elimination with
-partial pivoting; a pivot below ``PIVOT_TOLERANCE`` of the matrix's largest entry (``A``
-rank-deficient: a singular ``J_v``) is a failure, and so is ``MAX_ITERATIONS`` iterations
-(cycling at a degenerate vertex), or a start that is not feasible. The equalities hold to
+rank. A working bound ``±x_j ≤ β`` is not a row of the system: it holds ``x_j`` at the bound
+and ``p_j = 0``, so the system is that of the free variables, ``A``'s rows and the working rows
+of ``G`` (the IK's: at most 6 + 3 unknowns, where bounds as rows made up to 6 + 3 + 6), and
+the bound's multiplier is read from the ``j``-th row of the full system, ``μ_j = ∓(P (x + p) +
+c + A_Wᵀ μ)_j`` (``A_W`` here the rows without the bounds; ``∓`` for an upper, a lower bound).
+Each system is solved by Gaussian elimination with partial pivoting; a pivot below
+``PIVOT_TOLERANCE`` of the matrix's largest entry (``A`` rank-deficient: a singular ``J_v``)
+is a failure, and so is ``MAX_ITERATIONS`` iterations (cycling at a degenerate vertex), or a
+start that is not feasible. The equalities hold to
 rounding, as with DAQP, whose solution it reproduces (``tests/controllers/test_active_set.py``).
 """
 
@@ -102,33 +107,27 @@ def solve_qp(
     for i in range(m):
         if abs(b[i]) > FEASIBILITY_TOLERANCE:
             return NOT_FEASIBLE_AT_ZERO, 0
-    # the inequalities aᵢᵀ x ≤ βᵢ with a finite bound: upper bounds, lower bounds, rows of G
-    rows = np.zeros((2 * n + k, n))
-    beta = np.zeros(2 * n + k)
-    count = 0
-    for j in range(n):
-        if ub[j] < math.inf:
-            rows[count, j], beta[count] = 1.0, ub[j]
-            count += 1
-        if lb[j] > -math.inf:
-            rows[count, j], beta[count] = -1.0, -lb[j]
-            count += 1
-    for i in range(k):
-        if h[i] < math.inf:
-            rows[count] = G[i]
-            beta[count] = h[i]
-            count += 1
-    for i in range(count):
-        if beta[i] < -FEASIBILITY_TOLERANCE or not math.isfinite(beta[i]):
+    for j in range(n):  # the box must hold 0 (a NaN bound is no bound, as ±inf)
+        if ub[j] < -FEASIBILITY_TOLERANCE or lb[j] > FEASIBILITY_TOLERANCE:
             return NOT_FEASIBLE_AT_ZERO, 0
-    working = np.zeros(count, dtype=np.bool_)
-    order = np.zeros(count, dtype=np.int64)  # the working inequalities, in the order they joined
+    for i in range(k):
+        if h[i] < math.inf and (h[i] < -FEASIBILITY_TOLERANCE or not math.isfinite(h[i])):
+            return NOT_FEASIBLE_AT_ZERO, 0
+    # the working set W, in the order its members joined: a bound of variable j is the entry j
+    # (which one in fixed[j]: +1 upper, -1 lower; the variable is then held there and leaves the
+    # KKT system), a row i of G the entry n + i
+    fixed = np.zeros(n, dtype=np.int64)
+    working_row = np.zeros(k, dtype=np.bool_)
+    order = np.zeros(n + k, dtype=np.int64)
     size_w = 0
     x[:] = 0.0
-    top = n + m + count
+    top = n + m + k
     kkt = np.zeros((top, top))
     rhs = np.zeros(top)
     gradient = np.zeros(n)
+    p = np.zeros(n)
+    free = np.zeros(n, dtype=np.int64)  # the free variables, then the working rows of G
+    rows = np.zeros(k, dtype=np.int64)
     minimised = False  # the last step was a full one: x minimises the QP on W, whatever rounding leaves in p
     for iteration in range(1, MAX_ITERATIONS + 1):
         for i in range(n):
@@ -136,58 +135,105 @@ def solve_qp(
             for j in range(n):
                 total += P[i, j] * x[j]
             gradient[i] = total
-        size = n + m + size_w
-        kkt[:size, :size] = 0.0
-        kkt[:n, :n] = P
-        for r in range(m):
-            for j in range(n):
-                kkt[n + r, j] = A[r, j]
-                kkt[j, n + r] = A[r, j]
+        n_free = 0
+        for j in range(n):
+            if fixed[j] == 0:
+                free[n_free] = j
+                n_free += 1
+        n_rows = 0
         for w in range(size_w):
-            i = order[w]
-            for j in range(n):
-                kkt[n + m + w, j] = rows[i, j]
-                kkt[j, n + m + w] = rows[i, j]
-        rhs[:n] = -gradient
-        rhs[n:size] = 0.0
+            if order[w] >= n:
+                rows[n_rows] = order[w] - n
+                n_rows += 1
+        size = n_free + m + n_rows
+        kkt[:size, :size] = 0.0
+        for a in range(n_free):
+            fa = free[a]
+            for e in range(n_free):
+                kkt[a, e] = P[fa, free[e]]
+            for r in range(m):
+                kkt[n_free + r, a] = A[r, fa]
+                kkt[a, n_free + r] = A[r, fa]
+            for r in range(n_rows):
+                kkt[n_free + m + r, a] = G[rows[r], fa]
+                kkt[a, n_free + m + r] = G[rows[r], fa]
+            rhs[a] = -gradient[fa]
+        rhs[n_free:size] = 0.0
         if not _solve_linear(kkt, rhs, size):
             return SINGULAR, iteration
         step, scale = 0.0, 1.0
+        p[:] = 0.0
+        for a in range(n_free):
+            p[free[a]] = rhs[a]
+            step = max(step, abs(rhs[a]))
         for j in range(n):
-            step = max(step, abs(rhs[j]))
             scale = max(scale, abs(x[j]))
-        if minimised or step <= STEP_TOLERANCE * scale or m + size_w >= n:  # n rows: p = 0 but for rounding
+        if minimised or step <= STEP_TOLERANCE * scale or m + (n - n_free) + n_rows >= n:  # p = 0 but for rounding
             minimised = False
             g_scale = 1.0
             for j in range(n):
                 g_scale = max(g_scale, abs(gradient[j]))
             worst, leaving = -MULTIPLIER_TOLERANCE * g_scale, -1
+            row = 0
             for w in range(size_w):
-                if rhs[n + m + w] < worst:
-                    worst, leaving = rhs[n + m + w], w
+                entry = order[w]
+                if entry >= n:  # a row of G: its multiplier is the system's
+                    multiplier = rhs[n_free + m + row]
+                    row += 1
+                else:  # a bound ±e_j: the j-th row of P p + Aᵀλ + G_Wᵀν ± μ_j = -∇f
+                    total = gradient[entry]
+                    for a in range(n_free):
+                        total += P[entry, free[a]] * rhs[a]
+                    for r in range(m):
+                        total += A[r, entry] * rhs[n_free + r]
+                    for r in range(n_rows):
+                        total += G[rows[r], entry] * rhs[n_free + m + r]
+                    multiplier = -total * fixed[entry]
+                if multiplier < worst:
+                    worst, leaving = multiplier, w
             if leaving < 0:
                 return SOLVED, iteration
-            working[order[leaving]] = False
+            entry = order[leaving]
+            if entry >= n:
+                working_row[entry - n] = False
+            else:
+                fixed[entry] = 0
             for w in range(leaving, size_w - 1):
                 order[w] = order[w + 1]
             size_w -= 1
             continue
-        alpha, blocking = 1.0, -1
-        for i in range(count):
-            if working[i]:
+        alpha, blocking, side = 1.0, -1, 0
+        floor = ALONG_TOLERANCE * step
+        for j in range(n):  # the free variables' bounds
+            if fixed[j] != 0:
+                continue
+            if p[j] > floor and ub[j] < math.inf:
+                room = max(ub[j] - x[j], 0.0)
+                if room < alpha * p[j]:
+                    alpha, blocking, side = room / p[j], j, 1
+            elif -p[j] > floor and lb[j] > -math.inf:
+                room = max(x[j] - lb[j], 0.0)
+                if room < -alpha * p[j]:
+                    alpha, blocking, side = room / -p[j], j, -1
+        for i in range(k):  # the rows of G with a finite bound
+            if working_row[i] or not h[i] < math.inf:
                 continue
             along, at = 0.0, 0.0
             for j in range(n):
-                along += rows[i, j] * rhs[j]
-                at += rows[i, j] * x[j]
-            if along > ALONG_TOLERANCE * step:
-                room = max(beta[i] - at, 0.0)
+                along += G[i, j] * p[j]
+                at += G[i, j] * x[j]
+            if along > floor:
+                room = max(h[i] - at, 0.0)
                 if room < alpha * along:
-                    alpha, blocking = room / along, i
+                    alpha, blocking, side = room / along, n + i, 0
         for j in range(n):
-            x[j] += alpha * rhs[j]
+            x[j] += alpha * p[j]
         if blocking >= 0:
-            working[blocking] = True
+            if blocking < n:
+                fixed[blocking] = side
+                x[blocking] = ub[blocking] if side > 0 else lb[blocking]
+            else:
+                working_row[blocking - n] = True
             order[size_w] = blocking
             size_w += 1
         else:
