@@ -5,7 +5,8 @@
 * Limits: MuJoCo's joint ranges and force limits equal Pinocchio's (both from the URDF).
 * Coverage (``robots.coverage``) at the hand cage, at the power grasp and at configurations
   in between; clearance (an object of the robot's ``r_o`` at ``Γ = 1`` does not overlap the
-  hand) at ``ε`` = 0, 0.25, 0.5, 0.75, 1 of Eq. (32).
+  hand) and each finger's drift off its knot's meridian plane at ``ε`` = 0, 0.25, 0.5, 0.75, 1
+  of Eq. (32).
 * The closing rule (``fingerflow.closing``): with the robot's ``Q_f``, the object is caged
   before the fingers close, hull and real fingers alike
   (``robots.finger_clearance``), from every start of the ``verify`` sweep.
@@ -22,7 +23,7 @@ from typing import Any
 import mujoco
 import numpy as np
 import yourdfpy
-from fingerflow.robots.coverage import clearance, coverage
+from fingerflow.robots.coverage import clearance, coverage, knot_drift
 from fingerflow.robots.finger_clearance import FingerClearance
 from fingerflow.robots.mujoco_model import build_model
 from fingerflow.robots.pinocchio_model import PinocchioRobot
@@ -32,6 +33,8 @@ from fingerflow._checks import FloatArray
 from fingerflow.closing import closing_check, closing_starts
 from fingerflow.controller import FingerFlow
 from fingerflow.orientation import ORIENTATION_SPEED_UP, orientation_speed_up
+
+STAGES = (0.0, 0.25, 0.5, 0.75, 1.0)  # the closings ε of Eq. (32) at which clearance and drift are taken
 
 
 def rotation_angle(a: FloatArray, b: FloatArray) -> float:
@@ -134,8 +137,9 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
     c_power = coverage(robot, at(power), rng)
     mids = [coverage(robot, at(cage + (power - cage) * s), rng) for s in np.linspace(0, 1, between + 2)[1:-1]]
     r_o = spec.finger_flow.object_radius
-    clear = {e: clearance(robot, at(cage + (power - cage) * e), rng, r_o) for e in (0.0, 0.25, 0.5, 0.75, 1.0)}
+    clear = {e: clearance(robot, at(cage + (power - cage) * e), rng, r_o) for e in STAGES}
     worst = {e: min(c.by_link.items(), key=lambda item: item[1]) for e, c in clear.items()}
+    drift = {e: knot_drift(robot, at(cage + (power - cage) * e), rng) for e in STAGES}
     return {
         "coverage_cage": c_cage.coverage,
         "void_cage": c_cage.void,
@@ -152,6 +156,8 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
         # the link least cleared at each closing and its share (where a hull's tuning starts)
         **{f"clearance_eps_{e:g}_worst_link": link for e, (link, _) in worst.items()},
         **{f"clearance_eps_{e:g}_worst_link_share": share for e, (_, share) in worst.items()},
+        # each finger's distal link off its knot's meridian plane at the five closings [deg]
+        **{f"knot_drift_{knot}_deg": [drift[e][knot] for e in STAGES] for knot in drift[0.0]},
     }
 
 

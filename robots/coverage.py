@@ -18,14 +18,21 @@ The paper designs its hull to cover the hand while keeping the void small (Sec. 
   whose centre the flow keeps at ``Γ = 1`` overlaps the hand there. The extended hull of
   Eq. (A.13) pads by ``r_o/2`` per side; a covering hull padded by ``r_o`` (``inflation: 1``,
   the Minkowski sum) clears every point it covers.
+* **knot drift** = how far a finger leaves the meridian plane of the knot it feeds: the
+  circular mean of the meridian angle ``α = atan2(x2, x1)`` of its distal link's surface
+  points, minus the knot's ``α_k`` [deg]. The hull is a planar tree in each knot's plane (App.
+  A.2: a finger flexes in its knot's meridian plane), so a finger that drifts out of it as it
+  closes leaves the hull there whatever its segments' lengths.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import coal
 import numpy as np
+import pinocchio as pin
 from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.spec import RobotSpec
 
@@ -131,6 +138,41 @@ def hand_primitives(robot: PinocchioRobot, q_full: FloatArray) -> list[Primitive
             out.append(_primitive(geom.geometry, world_to_hand @ pose, geom.name, link))
     if not out:
         raise ValueError(f"robot {robot.spec.name!r}: no collision geometry under link {robot.spec.palm_link!r}")
+    return out
+
+
+def knot_links(robot: PinocchioRobot) -> dict[str, str]:
+    """For each hull knot fed by finger joints, its finger's distal link: the link its third
+    joint carries (``{knot name: URDF link}``)."""
+    spec, model = robot.spec, robot.full.model
+    out = {}
+    for knot in spec.finger_flow.hull.knots:
+        if knot.joints is None:
+            continue
+        joint = model.getJointId(spec.finger_joints[knot.joints[2]])
+        links = [f.name for f in model.frames if f.parentJoint == joint and f.type == pin.FrameType.BODY]
+        if links:
+            out[knot.name] = links[0]
+    return out
+
+
+def knot_drift(
+    robot: PinocchioRobot, q_full: FloatArray, rng: np.random.Generator, samples: int = 500
+) -> dict[str, float]:
+    """The knot drift of each knot fed by finger joints at ``q_full`` (module docstring): the
+    circular mean of its distal link's surface meridian angle minus ``α_k``, in [-180, 180) [deg]."""
+    prims = hand_primitives(robot, q_full)
+    out = {}
+    alphas = {knot.name: knot.alpha for knot in robot.spec.finger_flow.hull.knots}
+    for knot, link in knot_links(robot).items():
+        own = [prim for prim in prims if prim.link == link]
+        if not own:
+            continue
+        pts, _ = surface_points(own, samples, rng)
+        angle = np.arctan2(pts[:, 1], pts[:, 0])
+        mean = math.atan2(float(np.sin(angle).mean()), float(np.cos(angle).mean()))
+        drift = math.degrees(mean - alphas[knot])
+        out[knot] = (drift + 180.0) % 360.0 - 180.0
     return out
 
 

@@ -103,3 +103,29 @@ def test_a_minkowski_hull_clears_the_hand_that_the_papers_inflation_overlaps(neo
     covered = coverage(PinocchioRobot(neodavid), q, np.random.default_rng(0), volume_samples=1000).coverage
     assert paper.clearance < 0.5 < 0.95 <= minkowski.clearance
     assert minkowski.clearance >= covered - 0.02  # it clears (about) every point it covers
+
+
+def test_knot_drift_is_the_distal_links_meridian_angle_off_its_knot(
+    neodavid: RobotSpec, rng: np.random.Generator
+) -> None:
+    """neoDavid's four fingers flex in their knots' planes (drift within 2°, cage to power
+    grasp); turning a knot by 10° in the hull moves its drift by -10°; a closing thumb drifts."""
+    from fingerflow.robots.coverage import knot_drift, knot_links
+
+    robot = PinocchioRobot(neodavid)
+    assert knot_links(robot) == {
+        "middle": "middle_distal", "ring": "ring_distal", "little": "little_distal", "thumb": "thumb_distal",
+        "index": "index_distal",
+    }  # fmt: skip
+    q, n_arm = neodavid.home(), len(neodavid.arm_joints)
+    cage, power = neodavid.finger_configuration("hand_cage"), neodavid.finger_configuration("power_grasp")
+    drifts = []
+    for eps in (0.0, 0.5, 1.0):
+        q[n_arm:] = cage + eps * (power - cage)
+        drifts.append(knot_drift(robot, q, rng))
+        assert all(abs(drifts[-1][name]) < 2.0 for name in ("middle", "ring", "little", "index"))
+    assert abs(drifts[0]["thumb"]) < 2.0 and drifts[2]["thumb"] > 30.0
+    hull = neodavid.finger_flow.hull
+    turned = tuple(replace(k, alpha=k.alpha + np.deg2rad(10.0)) if k.name == "ring" else k for k in hull.knots)
+    robot.spec = replace(neodavid, finger_flow=neodavid.finger_flow.with_changes(hull=hull.with_changes(knots=turned)))
+    assert knot_drift(robot, q, rng)["ring"] == pytest.approx(drifts[2]["ring"] - 10.0, abs=1.0)
