@@ -152,8 +152,8 @@ def test_bad_study_fields_are_named(tmp_path: Path, cells: dict[str, Any], messa
 def test_an_unknown_study_or_scenario_is_named(tmp_path: Path) -> None:
     with pytest.raises(
         ValueError,
-        match=r"study .table9.: no such file, nor a shipped study \(shipped: grasp_pose, ladder, perception, robots, "
-        r"table2, table3, table4\)",
+        match=r"study .table9.: no such file, nor a shipped study \(shipped: grasp_pose, ladder, ladder_tabletop, "
+        r"perception, robots, table2, table3, table4\)",
     ):
         run_study("table9", tmp_path)
     with pytest.raises(ConfigError, match=r"scenario: no such scenario 'moon'"):
@@ -192,3 +192,13 @@ def test_the_grasp_pose_study_adds_one_rule_per_cell(tmp_path: Path, capsys: pyt
     assert figures["finger_rule"]["vs_previous"]["cell"] == "capsule" and figures["capsule"]["trials"] == 1
     with pytest.raises(ValueError, match=r"--cells: study 'grasp_pose' has the cells \['paper_pose'"):
         run_study("grasp_pose", tmp_path, cells=["seated"])
+
+
+def test_the_tabletop_ladder_removes_the_layers_of_the_experiment_on_the_same_starts() -> None:
+    """Its rungs are the roly-poly ladder's first four, on the tabletop's own scenario."""
+    tabletop, ladder = load_study(STUDIES["ladder_tabletop"], trials=1), load_study(STUDIES["ladder"], trials=1)
+    assert [c.name for c in tabletop.cells] == [c.name for c in ladder.cells][:4]
+    for ours, theirs in zip(tabletop.cells, ladder.cells, strict=False):
+        assert ours.scenario.kind == "tabletop" and theirs.scenario.kind == "roly_poly"
+        assert ours.scenario.tracker.perfect == theirs.scenario.tracker.perfect
+        assert ours.scenario.robot.plant == theirs.scenario.robot.plant  # mount and arm tracking
