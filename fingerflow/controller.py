@@ -107,12 +107,13 @@ class FingerFlow:
 
     def closing_filter(self, period: float) -> ClosingFilter:
         """The low-pass and hold the fingers' ``ε`` passes through at the control period
-        ``period`` [s] (``closing_time_constant``, ``closing_hold``, ``closing_hold_rate``;
+        ``period`` [s] (``closing_time_constant``, ``closing_hold``, ``closing_hold_rate``,
+        ``closing_open_rate``;
         :class:`fingerflow.fingers.ClosingFilter`): feed it each tick's
         :attr:`StepResult.closing` with the sensed opposition, and send :meth:`finger_targets`
         of what it returns."""
         p = self.params
-        return ClosingFilter(p.closing_time_constant, period, p.closing_hold, p.closing_hold_rate)
+        return ClosingFilter(p.closing_time_constant, period, p.closing_hold, p.closing_hold_rate, p.closing_open_rate)
 
     def finger_targets(self, epsilon: float) -> FloatArray:
         """``q_{f,r}`` [rad] of Eq. (32) for the closing ratio ``epsilon``."""

@@ -58,10 +58,11 @@ class ClosingFilter:
     """The closing ratio the fingers follow: ``ε`` of Eq. (33) through a first-order low-pass
     of time constant ``τ_ε`` [s], sampled at the control period ``Δt`` [s], and closing on
     toward the power grasp at the rate ``ρ`` [1/s] while the object is felt between the thumb
-    and a finger (both ours):
+    and a finger, and falling at most at the rate ``ρ_o`` [1/s] (all ours):
 
         ε_l(k) = ε_f(k-1) + (1 - exp(-Δt / τ_ε)) (ε(k) - ε_f(k-1)),
-        ε_f(k) = min(1, max(ε_l(k), ε_f(k-1) + ρ Δt))  if o(k) and ε_f(k-1) ≥ ε_h,  else ε_l(k),
+        ε_c(k) = min(1, max(ε_l(k), ε_f(k-1) + ρ Δt))  if o(k) and ε_f(k-1) ≥ ε_h,  else ε_l(k),
+        ε_f(k) = max(ε_c(k), ε_f(k-1) - ρ_o Δt),
 
     ``ε_f(0) = ε(0)``, and ``q_{f,r} = ε_f q_{f,d} + (1 - ε_f) q_{f,o}`` (Eq. (32)). ``o(k)`` is
     the opposition the caller senses (:func:`fingerflow.controllers.grasp.opposed`: the thumb
@@ -75,12 +76,22 @@ class ClosingFilter:
     only keeps them: that freezes fingertip pinches the paper's law would reopen; a step to
     ``q_{f,d}`` squeezes a large slippery bottle out: docs/results.md, "The hold closes the
     fingers"), and lets them reopen (the paper's recovery) once the thumb or every finger has
-    lost the object. ``τ_ε = 0`` passes ``ε`` through and ``ε_h = None`` never holds: the
-    paper's law. ``ε_f`` stays in ``[0, 1]``; a value that is not finite leaves ``ε_f`` where
-    it was.
+    lost the object. The bound on the opening keeps fingers closing on an object that the
+    closing itself pushes off ``x*`` (a standing bottle the thumb tips away: ``ε`` of Eq. (33)
+    falls with it faster than the other fingers reach it; docs/results.md, version 0.24.0)
+    while an object that leaves the cage is still let go, at ``ρ_o``. ``τ_ε = 0`` passes
+    ``ε`` through, ``ε_h = None`` never holds and ``ρ_o = None`` bounds nothing: the paper's
+    law. ``ε_f`` stays in ``[0, 1]``; a value that is not finite leaves ``ε_f`` where it was.
     """
 
-    def __init__(self, time_constant: float, period: float, hold: float | None = None, hold_rate: float = 0.0) -> None:
+    def __init__(
+        self,
+        time_constant: float,
+        period: float,
+        hold: float | None = None,
+        hold_rate: float = 0.0,
+        open_rate: float | None = None,
+    ) -> None:
         if not (np.isfinite(time_constant) and time_constant >= 0.0):
             raise ValueError(f"time_constant: must be a finite number >= 0 [s], got {time_constant!r}")
         if not (np.isfinite(period) and period > 0.0):
@@ -89,8 +100,11 @@ class ClosingFilter:
             raise ValueError(f"hold: must be a number in [0, 1] or None, got {hold!r}")
         if not (np.isfinite(hold_rate) and hold_rate >= 0.0):
             raise ValueError(f"hold_rate: must be a finite number >= 0 [1/s], got {hold_rate!r}")
+        if open_rate is not None and not (np.isfinite(open_rate) and open_rate > 0.0):
+            raise ValueError(f"open_rate: must be a finite number > 0 [1/s] or None, got {open_rate!r}")
         self.time_constant, self.period = float(time_constant), float(period)
         self.hold, self.hold_rate = (None if hold is None else float(hold)), float(hold_rate)
+        self.open_rate = None if open_rate is None else float(open_rate)
         self._gain = 1.0 if time_constant == 0.0 else -float(np.expm1(-period / time_constant))
         self._value: float | None = None
 
@@ -113,6 +127,8 @@ class ClosingFilter:
             value = last + self._gain * (e - last)
         if last is not None and opposed and self.hold is not None and last >= self.hold:
             value = min(1.0, max(value, last + self.hold_rate * self.period))
+        if last is not None and self.open_rate is not None:
+            value = max(value, last - self.open_rate * self.period)
         self._value = value
         return value
 

@@ -77,6 +77,9 @@ class FingerFlowParams:
             thumb and another finger, :func:`fingerflow.controllers.grasp.opposed`) or
             ``"any"`` (a joint of any finger, :func:`fingerflow.controllers.grasp.touched`);
             the caller senses it (ours; docs/results.md, version 0.16.0).
+        closing_open_rate: ``ρ_o`` [1/s] > 0: the fingers' ``ε`` falls at most this fast, so
+            they reopen on an object that leaves the cage at most at this rate (the same
+            filter; ours). ``None``: the paper's law, no bound.
         hand_cage, power_grasp: ``q_{f,o}``, ``q_{f,d}`` [rad] (Eq. (32)).
         compensate_rotation: send ``v = -f_t(x) - ω × x`` instead of ``-f_t(x)``, so the
             object's motion relative to the turning hand is ``f_t`` (ours; paper: false).
@@ -98,6 +101,7 @@ class FingerFlowParams:
     closing_hold: float | None
     closing_hold_rate: float
     closing_hold_touch: str
+    closing_open_rate: float | None
     hand_cage: FloatArray
     power_grasp: FloatArray
     compensate_rotation: bool
@@ -120,6 +124,8 @@ class FingerFlowParams:
             set_(self, name, check_number(name, getattr(self, name), minimum, exclusive))
         if self.closing_hold is not None:
             set_(self, "closing_hold", check_number("closing_hold", self.closing_hold, 0.0, False, maximum=1.0))
+        if self.closing_open_rate is not None:
+            set_(self, "closing_open_rate", check_number("closing_open_rate", self.closing_open_rate, 0.0, True))
         for name, choices in (
             ("object_extent", EXTENTS),
             ("object_symmetry", SYMMETRIES),
@@ -215,6 +221,7 @@ class FingerFlowParams:
             closing_hold=f.raw("closing_hold"),
             closing_hold_rate=f.raw("closing_hold_rate"),
             closing_hold_touch=f.raw("closing_hold_touch"),
+            closing_open_rate=f.raw("closing_open_rate"),
             hand_cage=_finger_vector(f, "hand_cage"),
             power_grasp=_finger_vector(f, "power_grasp"),
             compensate_rotation=f.raw("compensate_rotation"),

@@ -190,6 +190,7 @@ def test_flow_parameters_built_in_code_are_validated_too() -> None:
         ("object_extent", "sphere", r"^object_extent: must be one of \['point', 'capsule'\], got 'sphere'$"),
         ("object_symmetry", "full", r"^object_symmetry: must be one of"),
         ("closing_hold_touch", "thumb", r"^closing_hold_touch: must be one of \['opposition', 'any'\], got 'thumb'$"),
+        ("closing_open_rate", 0.0, r"^closing_open_rate: must be > 0.0, got 0.0$"),
         ("stiffness", [20.0, 0.0, 20.0], r"^stiffness: every entry must be > 0"),
         ("finger_gain", [80.0, 1.0], r"^finger_gain: must have 3 entries"),
         ("hand_cage", [0.0] * 19, r"^hand_cage: must give 20 finger joints, got 19$"),

@@ -120,6 +120,27 @@ def test_the_closing_hold_closes_the_fingers_on_what_is_between_thumb_and_finger
             ClosingFilter(0.0, dt, hold=0.5, hold_rate=bad)
 
 
+def test_the_fingers_reopen_no_faster_than_the_open_rate() -> None:
+    """``ε_f(k) = max(ε_c(k), ε_f(k-1) - ρ_o Δt)``: ``ε`` falls by at most ``ρ_o Δt`` a
+    period, rises as the law (or the hold) has it; ``ρ_o = None`` is the paper's law."""
+    from fingerflow.fingers import ClosingFilter
+
+    dt = 0.05
+    bounded = ClosingFilter(0.0, dt, open_rate=2.0)  # -0.1 a period at most
+    got = [bounded.update(e) for e in (0.6, 0.0, 0.0, 0.45, 0.9, 0.85, 0.0)]
+    assert got == pytest.approx([0.6, 0.5, 0.4, 0.45, 0.9, 0.85, 0.75], abs=1e-12)
+    assert [bounded.update(0.0) for _ in range(9)][-1] == 0.0  # let go in the end: never below 0
+    held = ClosingFilter(0.0, dt, hold=0.5, hold_rate=2.0, open_rate=2.0)  # the hold still closes on
+    assert [held.update(e, o) for e, o in ((0.6, True), (0.0, True), (0.0, False))] == pytest.approx(
+        [0.6, 0.7, 0.6], abs=1e-12
+    )
+    paper = ClosingFilter(0.0, dt)
+    assert paper.open_rate is None and [paper.update(e) for e in (0.6, 0.0)] == [0.6, 0.0]
+    for bad in (0.0, -1.0, float("inf"), float("nan")):
+        with pytest.raises(ValueError, match="open_rate"):
+            ClosingFilter(0.0, dt, open_rate=bad)
+
+
 def test_the_closing_hold_is_a_checked_parameter_the_paper_leaves_off(ff: FingerFlow) -> None:
     from fingerflow.robots.load import load_spec
 
@@ -135,6 +156,11 @@ def test_the_closing_hold_is_a_checked_parameter_the_paper_leaves_off(ff: Finger
     for bad in (-0.5, "fast", float("inf")):
         with pytest.raises(ConfigError, match="closing_hold_rate"):
             shipped.with_changes(closing_hold_rate=bad)
+    assert ff.params.closing_open_rate is None and ff.closing_filter(1e-3).open_rate is None  # the paper's
+    assert FingerFlow(shipped.with_changes(closing_open_rate=3.0)).closing_filter(1e-3).open_rate == 3.0
+    for bad in (0.0, -2.0, "slow", float("nan")):
+        with pytest.raises(ConfigError, match="closing_open_rate"):
+            shipped.with_changes(closing_open_rate=bad)
 
 
 def test_closing_direction_is_the_sign_of_the_cage_to_the_power_grasp(ff: FingerFlow) -> None:

@@ -21,6 +21,7 @@ closing_time_constant: 0.0       # τ_ε [s] of the low-pass on ε (ours; the pa
 closing_hold: null               # ε_h: once ε reached it, ε does not fall while the thumb and a finger feel the object (ours; the paper: null)
 closing_hold_rate: 0.0           # ρ [1/s]: and rises at this rate toward the power grasp (ours)
 closing_hold_touch: opposition   # what the hold needs felt: opposition (the thumb and a finger) | any (a joint of any finger) (ours)
+closing_open_rate: null          # ρ_o [1/s]: ε falls at most this fast, the fingers reopen no faster (ours; the paper: null, no bound)
 hand_cage:                       # q_{f,o} [rad]
   thumb:  [-0.524, 0.524, 0.0, 0.0]
   index:  [0.0, 0.524, 0.0, 0.0]

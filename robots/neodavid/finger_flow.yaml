@@ -52,6 +52,14 @@ finger_gain: [2560.0, 2560.0, 1040.0]
 #   bottle out (21 of 60 against 49). docs/results.md, "The hold closes the fingers".
 closing_hold: 0.5
 closing_hold_rate: 2.0
+# - ρ_o, the fingers' opening rate bound (ours, `closing_open_rate`; the core's default null, the
+#   paper's law, is kept): ε falls at most at 2 /s, the hold's ρ, so the fingers open no faster
+#   than the paper's law closes them in the grasps it holds (the one value run). On the standing
+#   bottle the thumb touches first in every trial and tips it away from x*; the law's ε then falls
+#   0.51 -> 0.07 in 0.3 s and the fingers reopen before the others reach it, unless the tracker's
+#   stale estimate hides the push (docs/results.md, "The tabletop's ladder"):
+#   the tabletop held 44 -> 48 (seed 0) and 40 -> 45 (seed 1) of 50, 0 lost.
+closing_open_rate: 2.0
 # - x* of Eq. (3): with the hull inflated by r_o (hull.yaml) the extended palm's top lies r_o
 #   above the palm (at -0.005 m), where Table D.9's x*3 = 0.02 m lies for the paper's 5 cm
 #   bottle; x*3 = 0.03 m lies outside the hull in the cage and in the power grasp for objects
