@@ -30,11 +30,10 @@ from fingerflow.robots.pinocchio_model import PinocchioRobot
 from fingerflow.robots.spec import RobotSpec
 
 from fingerflow._checks import FloatArray
+from fingerflow.cage import STAGES
 from fingerflow.closing import closing_check, closing_starts
 from fingerflow.controller import FingerFlow
 from fingerflow.orientation import ORIENTATION_SPEED_UP, orientation_speed_up
-
-STAGES = (0.0, 0.25, 0.5, 0.75, 1.0)  # the closings ε of Eq. (32) at which clearance and drift are taken
 
 
 def rotation_angle(a: FloatArray, b: FloatArray) -> float:
@@ -137,9 +136,10 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
     c_power = coverage(robot, at(power), rng)
     mids = [coverage(robot, at(cage + (power - cage) * s), rng) for s in np.linspace(0, 1, between + 2)[1:-1]]
     r_o = spec.finger_flow.object_radius
-    clear = {e: clearance(robot, at(cage + (power - cage) * e), rng, r_o) for e in STAGES}
+    stages = {e: at(cage + (power - cage) * e) for e in STAGES}  # the closings of Eq. (32) (fingerflow.cage's)
+    clear = {e: clearance(robot, q, rng, r_o) for e, q in stages.items()}
     worst = {e: min(c.by_link.items(), key=lambda item: item[1]) for e, c in clear.items()}
-    drift = {e: knot_drift(robot, at(cage + (power - cage) * e), rng) for e in STAGES}
+    drift = {e: knot_drift(robot, q, rng) for e, q in stages.items()}
     return {
         "coverage_cage": c_cage.coverage,
         "void_cage": c_cage.void,
