@@ -4,9 +4,10 @@
   yourdfpy must agree on the world pose of ``{H}``, ``{C}`` and every fingertip.
 * Limits: MuJoCo's joint ranges and force limits equal Pinocchio's (both from the URDF).
 * Coverage (``robots.coverage``) at the hand cage, at the power grasp and at configurations
-  in between; clearance (an object of the robot's ``r_o`` at ``Γ = 1`` does not overlap the
-  hand) and each finger's drift off its knot's meridian plane at ``ε`` = 0, 0.25, 0.5, 0.75, 1
-  of Eq. (32).
+  in between; at ``ε`` = 0, 0.25, 0.5, 0.75, 1 of Eq. (32) the coverage (at least 95 % at each:
+  ``coverage_passed``), the clearance (an object of the robot's ``r_o`` at ``Γ = 1`` does not
+  overlap the hand), each finger's drift off its knot's meridian plane and its joints' excess
+  over the hull's joint bounds.
 * The closing rule (``fingerflow.closing``): with the robot's ``Q_f``, the object is caged
   before the fingers close, hull and real fingers alike
   (``robots.finger_clearance``), from every start of the ``verify`` sweep.
@@ -23,7 +24,7 @@ from typing import Any
 import mujoco
 import numpy as np
 import yourdfpy
-from fingerflow.robots.coverage import clearance, coverage, knot_drift
+from fingerflow.robots.coverage import clearance, coverage, joint_excess, knot_drift
 from fingerflow.robots.finger_clearance import FingerClearance
 from fingerflow.robots.mujoco_model import build_model
 from fingerflow.robots.pinocchio_model import PinocchioRobot
@@ -120,9 +121,15 @@ def kinematics(spec: RobotSpec, n: int, rng: np.random.Generator) -> dict[str, A
     }
 
 
+COVERAGE_MIN = 0.95  # the share of the hand's surface a hull that "covers the fingers" (App. A) must cover
+
+
 def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) -> dict[str, Any]:
     """Coverage and void at the hand cage, the power grasp and ``between`` configurations
-    spaced evenly between them, and clearance at five closings (the arm at home)."""
+    spaced evenly between them; at the five closings of Eq. (32) (:data:`STAGES`) the coverage
+    with its least covered link, the clearance with its least cleared link, each finger's drift
+    off its knot's plane and its joints' excess over the hull's bounds (the arm at home).
+    ``coverage_passed``: the coverage is at least :data:`COVERAGE_MIN` at every closing."""
     robot = PinocchioRobot(spec)
     cage, power = spec.finger_configuration("hand_cage"), spec.finger_configuration("power_grasp")
     n_arm = len(spec.arm_joints)
@@ -136,10 +143,19 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
     c_power = coverage(robot, at(power), rng)
     mids = [coverage(robot, at(cage + (power - cage) * s), rng) for s in np.linspace(0, 1, between + 2)[1:-1]]
     r_o = spec.finger_flow.object_radius
-    stages = {e: at(cage + (power - cage) * e) for e in STAGES}  # the closings of Eq. (32) (fingerflow.cage's)
-    clear = {e: clearance(robot, q, rng, r_o) for e, q in stages.items()}
-    worst = {e: min(c.by_link.items(), key=lambda item: item[1]) for e, c in clear.items()}
-    drift = {e: knot_drift(robot, q, rng) for e, q in stages.items()}
+    hull = spec.finger_flow.hull
+    fingers = {e: cage + (power - cage) * e for e in STAGES}  # the closings of Eq. (32) (fingerflow.cage's)
+    covered = {
+        e: c_cage if e == 0.0 else c_power if e == 1.0 else coverage(robot, at(f), rng, volume_samples=1000)
+        for e, f in fingers.items()
+    }
+    clear = {e: clearance(robot, at(f), rng, r_o) for e, f in fingers.items()}
+    drift = {e: knot_drift(robot, at(f), rng) for e, f in fingers.items()}
+    excess = {e: joint_excess(hull, f) for e, f in fingers.items()}
+
+    def least(by_link: dict[str, float]) -> tuple[str, float]:
+        return min(by_link.items(), key=lambda item: item[1])
+
     return {
         "coverage_cage": c_cage.coverage,
         "void_cage": c_cage.void,
@@ -150,14 +166,21 @@ def hull_coverage(spec: RobotSpec, rng: np.random.Generator, between: int = 10) 
         "void_between_median": float(np.median([c.void for c in mids])),
         "worst_outside_cage_m": c_cage.worst_outside_m,
         "surface_points": c_cage.points,
+        **{f"coverage_eps_{e:g}": c.coverage for e, c in covered.items()},
+        # the link least covered at each closing and its share (where the hull leaves the hand)
+        **{f"coverage_eps_{e:g}_worst_link": least(c.by_link)[0] for e, c in covered.items()},
+        **{f"coverage_eps_{e:g}_worst_link_share": least(c.by_link)[1] for e, c in covered.items()},
+        "coverage_passed": all(c.coverage >= COVERAGE_MIN for c in covered.values()),
         "clearance_object_radius_m": r_o,
         **{f"clearance_eps_{e:g}": c.clearance for e, c in clear.items()},
         "clearance_worst_overlap_cage_m": clear[0.0].worst_overlap_m,
         # the link least cleared at each closing and its share (where a hull's tuning starts)
-        **{f"clearance_eps_{e:g}_worst_link": link for e, (link, _) in worst.items()},
-        **{f"clearance_eps_{e:g}_worst_link_share": share for e, (_, share) in worst.items()},
+        **{f"clearance_eps_{e:g}_worst_link": least(c.by_link)[0] for e, c in clear.items()},
+        **{f"clearance_eps_{e:g}_worst_link_share": least(c.by_link)[1] for e, c in clear.items()},
         # each finger's distal link off its knot's meridian plane at the five closings [deg]
         **{f"knot_drift_{knot}_deg": [drift[e][knot] for e in STAGES] for knot in drift[0.0]},
+        # each knot's finger joints beyond the hull's [q_min, q_max] at the five closings [rad]
+        **{f"joint_excess_{knot}_rad": [excess[e][knot] for e in STAGES] for knot in excess[0.0]},
     }
 
 

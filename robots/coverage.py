@@ -23,6 +23,8 @@ The paper designs its hull to cover the hand while keeping the void small (Sec. 
   points, minus the knot's ``α_k`` [deg]. The hull is a planar tree in each knot's plane (App.
   A.2: a finger flexes in its knot's meridian plane), so a finger that drifts out of it as it
   closes leaves the hull there whatever its segments' lengths.
+* **joint excess** = how far a knot's finger joints pass the hull's joint bounds ``[q_min,
+  q_max]`` [rad]: the hull's tree stops there and the finger closes on beyond it.
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ from fingerflow.robots.spec import RobotSpec
 
 from fingerflow._checks import FloatArray
 from fingerflow.hull import HandHull
+from fingerflow.hull_params import HullParams
 
 # Γ is computed in floating point; a point on the hull's boundary (Γ = 1) is covered.
 GAMMA_TOLERANCE = 1e-9
@@ -240,9 +243,12 @@ def clearance(
     gamma = hull.gamma(offset)
     clear = gamma <= 1.0 + GAMMA_TOLERANCE
     worst = float(np.max((np.sqrt(gamma[~clear]) - 1.0) * hull.half_width)) if np.any(~clear) else 0.0
-    link = np.array([prim.link for prim in prims])[owner]  # the link of each point
-    by_link = {name: float(clear[link == name].mean()) for name in sorted(set(link.tolist()))}
-    return Clearance(clearance=float(clear.mean()), worst_overlap_m=worst, object_radius=object_radius, by_link=by_link)
+    return Clearance(
+        clearance=float(clear.mean()),
+        worst_overlap_m=worst,
+        object_radius=object_radius,
+        by_link=_by_link(prims, owner, clear),
+    )
 
 
 @dataclass(frozen=True)
@@ -251,6 +257,7 @@ class Coverage:
     void: float  # share of the hull's volume the hand does not fill
     points: int  # surface points sampled
     worst_outside_m: float  # largest distance of an uncovered point outside the hull (first order)
+    by_link: dict[str, float]  # the same share of each link's surface (the links of the palm's subtree)
 
 
 def coverage(
@@ -265,7 +272,7 @@ def coverage(
     prims = hand_primitives(robot, q_full)
     q_fingers = q_full[len(robot.spec.arm_joints) :]
     hull = HandHull(robot.spec.finger_flow.hull, q_fingers, object_radius=0.0)
-    pts, _ = surface_points(prims, surface_samples, rng)
+    pts, owner = surface_points(prims, surface_samples, rng)
     gamma = hull.gamma(pts)
     inside = gamma <= 1.0 + GAMMA_TOLERANCE
     worst = float(np.max((np.sqrt(gamma[~inside]) - 1.0) * hull.half_width)) if np.any(~inside) else 0.0
@@ -277,7 +284,34 @@ def coverage(
     for prim in prims:
         filled |= prim.signed_distance(in_hull) <= 0.0
     void = float(1.0 - filled.mean()) if len(in_hull) else 1.0
-    return Coverage(coverage=float(inside.mean()), void=void, points=len(pts), worst_outside_m=worst)
+    return Coverage(
+        coverage=float(inside.mean()),
+        void=void,
+        points=len(pts),
+        worst_outside_m=worst,
+        by_link=_by_link(prims, owner, inside),
+    )
+
+
+def _by_link(primitives: list[Primitive], owner: np.ndarray, flags: np.ndarray) -> dict[str, float]:
+    """The share of ``flags`` among the surface points of each link (``owner``: each point's primitive)."""
+    link = np.array([prim.link for prim in primitives])[owner]
+    return {name: float(flags[link == name].mean()) for name in sorted(set(link.tolist()))}
+
+
+def joint_excess(params: HullParams, q_fingers: FloatArray) -> dict[str, float]:
+    """How far [rad] each finger-fed knot's joints lie beyond the hull's bounds ``[q_min, q_max]``
+    (Fig. 12, Fig. 4 (d)) at ``q_fingers``: the largest of ``q + offset - q_max`` and ``q_min - q -
+    offset`` over its three joints, 0 within them. Where it is positive the hull's tree stops
+    short of the finger, which then leaves the hull however the knot's lengths are chosen."""
+    q = np.asarray(q_fingers, dtype=float)
+    out = {}
+    for knot in params.knots:
+        if knot.joints is None:
+            continue
+        raw = q[list(knot.joints)] + np.asarray(knot.offsets)
+        out[knot.name] = float(max(np.max(raw - params.joint_max), np.max(params.joint_min - raw), 0.0))
+    return out
 
 
 def power_grasp_coverage(spec: RobotSpec, fingers: FloatArray, seed: int = 0, surface_samples: int = 6000) -> float:

@@ -64,8 +64,31 @@ def test_neodavid_hull_covers_its_hand_in_the_cage(neodavid: RobotSpec, rng: np.
     assert 0.0 < figures["void_cage"] < 1.0
     links = hand_links(PinocchioRobot(neodavid))
     for eps in ("0", "0.25", "0.5", "0.75", "1"):  # the least cleared link, no better than the whole
-        assert figures[f"clearance_eps_{eps}_worst_link"] in links
-        assert 0.0 <= figures[f"clearance_eps_{eps}_worst_link_share"] <= figures[f"clearance_eps_{eps}"]
+        for figure in ("clearance", "coverage"):
+            assert figures[f"{figure}_eps_{eps}_worst_link"] in links
+            assert 0.0 <= figures[f"{figure}_eps_{eps}_worst_link_share"] <= figures[f"{figure}_eps_{eps}"]
+    # the cage and the power grasp are the closings 0 and 1 of Eq. (32): the same figures
+    assert figures["coverage_eps_0"] == figures["coverage_cage"]
+    assert figures["coverage_eps_1"] == figures["coverage_power"]
+    stages = [figures[f"coverage_eps_{eps}"] for eps in ("0", "0.25", "0.5", "0.75", "1")]
+    assert figures["coverage_passed"] == (min(stages) >= 0.95)
+
+
+def test_joint_excess_is_the_flexion_beyond_the_hulls_bounds(neodavid: RobotSpec) -> None:
+    """neoDavid's power grasp flexes the thumb's and the little finger's metacarpal joints to
+    1.2 rad, past the hull's q_max of 1 rad; the hand cage holds two joints of each finger at 0,
+    below q_min (0.01 rad)."""
+    from fingerflow.robots.coverage import joint_excess
+
+    hull = neodavid.finger_flow.hull
+    power = joint_excess(hull, neodavid.finger_configuration("power_grasp"))
+    assert power["thumb"] == pytest.approx(0.2) and power["little"] == pytest.approx(0.2)
+    assert power["middle"] == power["index"] == power["ring"] == 0.0
+    assert set(power) == {"thumb", "index", "middle", "ring", "little"}  # the knots fed by fingers
+    wider = joint_excess(hull.with_changes(joint_max=1.2), neodavid.finger_configuration("power_grasp"))
+    assert max(wider.values()) == pytest.approx(0.0, abs=1e-12)
+    cage = joint_excess(hull, neodavid.finger_configuration("hand_cage"))
+    assert all(v == pytest.approx(hull.joint_min) for v in cage.values())
 
 
 def test_coverage_falls_with_a_thinner_hull(neodavid: RobotSpec, rng: np.random.Generator) -> None:
