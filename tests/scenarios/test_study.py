@@ -153,7 +153,7 @@ def test_an_unknown_study_or_scenario_is_named(tmp_path: Path) -> None:
     with pytest.raises(
         ValueError,
         match=r"study .table9.: no such file, nor a shipped study \(shipped: grasp_pose, ladder, ladder_tabletop, "
-        r"perception, robots, table2, table3, table4\)",
+        r"perception, robots, table2, table3, table4, table4_paper_padding\)",
     ):
         run_study("table9", tmp_path)
     with pytest.raises(ConfigError, match=r"scenario: no such scenario 'moon'"):
@@ -202,3 +202,17 @@ def test_the_tabletop_ladder_removes_the_layers_of_the_experiment_on_the_same_st
         assert ours.scenario.kind == "tabletop" and theirs.scenario.kind == "roly_poly"
         assert ours.scenario.tracker.perfect == theirs.scenario.tracker.perfect
         assert ours.scenario.robot.plant == theirs.scenario.robot.plant  # mount and arm tracking
+
+
+def test_the_paper_padding_table4_changes_only_each_hulls_padding() -> None:
+    """Each cell is table4.yaml's namesake with Eq. (A.13)'s r_o/2 padding, on the same starts."""
+    from dataclasses import replace
+
+    padded, shipped = load_study(STUDIES["table4_paper_padding"], trials=1), load_study(STUDIES["table4"], trials=1)
+    assert [c.name for c in padded.cells] == [c.name for c in shipped.cells]
+    for ours, theirs in zip(padded.cells, shipped.cells, strict=True):
+        ff, paper_ff = ours.scenario.controller.finger_flow, theirs.scenario.controller.finger_flow
+        assert (ff.hull.inflation, paper_ff.hull.inflation) == (0.5, 1.0)
+        assert replace(ff.hull, inflation=1.0) == paper_ff.hull
+        assert repr(replace(ff, hull=paper_ff.hull)) == repr(paper_ff)  # numpy fields: compared as text
+        assert ours.scenario.setup == theirs.scenario.setup and ours.paper == theirs.paper
