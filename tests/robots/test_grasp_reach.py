@@ -125,3 +125,29 @@ def test_a_grasp_posture_keeps_the_arm_clear_of_the_robots_own_body(neodavid: Ro
     assert robot.body_gap(q) >= 0.0
     q[:5] = [-0.066, 0.115, 0.661, 1.594, 0.096]  # trial 45's arm 3 s in, stalled on the torso
     assert -0.01 < robot.body_gap(q) < 0.0  # in MuJoCo the forearm 3 mm into it, pressing 690 N
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known miss (docs/results.md, 0.25.0, 'The experiments' places'): the fit's one bound of "
+    "0.5 on the whole residual admits a posture whose axis lies up to 29° off where the exact pose "
+    "is beyond a joint limit; the tabletop's place below holds it 14° off",
+)
+def test_a_grasp_posture_holds_the_pose_it_is_found_for(neodavid: RobotSpec) -> None:
+    """At a place of the tabletop experiment (seed 2, trial 21: the 0.9 m table), whatever
+    posture ``grasp_posture`` returns holds ``x*`` within 0.25 mm and the object's axis within
+    0.4° of ``ᴴR_d``'s, as its tolerance says; or it returns none."""
+    scenario = load_scenario("scenarios/tabletop.yaml")
+    ff = scenario.controller.finger_flow
+    x_star = np.array([0.0, 0.0, ff.flow.attractor_height])
+    centre = np.array([0.3, -0.025, 1.05])
+    robot = PinocchioRobot(neodavid)
+    found = grasp_posture(robot, centre, UP, x_star, ff.desired_rotation, solver_starts(robot, 6))
+    if found is None:
+        return
+    q = neodavid.home()
+    q[: len(neodavid.arm_active)] = found.q
+    hand = robot.frame_pose(q, "hand")
+    assert np.linalg.norm(hand[:3, 3] + hand[:3, :3] @ x_star - centre) < 2.5e-4
+    axis_error = np.degrees(np.arccos(np.clip((hand[:3, :3] @ np.asarray(ff.desired_rotation)[:, 2]) @ UP, -1.0, 1.0)))
+    assert axis_error < 0.4, f"the posture holds the axis {axis_error:.1f}° off"
