@@ -55,6 +55,7 @@ def cmd_reach(args: argparse.Namespace) -> dict[str, Any]:
                 "posture_rad": dict(zip(spec.arm_active, np.round(found.q, 4).tolist(), strict=True)),
                 "limit_margin_rad": round(found.margin, 4),
                 "conditioning": round(found.conditioning, 4),
+                "axis_error_deg": round(found.axis_error_deg, 2),  # off ᴴR_d's where the fit stops on a limit
             }
         )
     return figures

@@ -33,6 +33,7 @@ takes from it the one the arm holds best over the places a scenario puts the obj
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,17 +45,25 @@ from fingerflow.controller import FingerFlow
 from fingerflow.params import spun
 
 POSITION_SCALE = 5e-4  # σ [m]: a position residual of σ weighs as much as a unit axis error
-TOLERANCE = 0.5  # |r| below this counts as reached (x* within ~0.25 mm, the axis within ~0.4°)
+# |r| below this counts as reached: x* within 0.25 mm; the axis part is a unit-vector difference,
+# so the bound lets the axis lie up to 29° off (the chord 0.5) where the exact pose is beyond a
+# limit and the bounded fit stops on it (GraspPosture.axis_error_deg says how far; docs/results.md,
+# version 0.25.0, "The experiments' places"; tests/robots/test_grasp_reach.py pins it)
+TOLERANCE = 0.5
+EXACT_AXIS_DEG = 0.4  # a posture whose axis lies within this of ᴴR_d's holds the pose exactly [deg]
 
 
 @dataclass(frozen=True)
 class GraspPosture:
     """The active joints [rad] holding the object at the grasp pose, their smallest distance
-    to a position limit [rad] and the task's conditioning there."""
+    to a position limit [rad], the task's conditioning there and the angle [deg] between the
+    object's axis and ``ᴴR_d``'s at that posture (0 where the pose is held exactly; up to 29°
+    where the fit stops on a limit and :data:`TOLERANCE` still passes it)."""
 
     q: FloatArray
     margin: float
     conditioning: float  # the smallest singular value of T(q) (module docstring)
+    axis_error_deg: float
 
 
 def solver_starts(robot: PinocchioRobot, count: int, seed: int = 0) -> list[FloatArray]:
@@ -101,8 +110,12 @@ def grasp_posture(
             margin = float(np.min(np.minimum(fit.x - lower, upper - fit.x)))
             q_full[:n] = fit.x
             if (best is None or margin > best.margin) and robot.body_gap(q_full) >= 0.0:
+                chord = min(float(np.linalg.norm(fit.fun[3:])), 2.0)
                 best = GraspPosture(
-                    q=fit.x, margin=margin, conditioning=task_conditioning(robot, q_full, x_star, axis_hand)
+                    q=fit.x,
+                    margin=margin,
+                    conditioning=task_conditioning(robot, q_full, x_star, axis_hand),
+                    axis_error_deg=math.degrees(2.0 * math.asin(chord / 2.0)),
                 )
     return best
 
@@ -172,6 +185,7 @@ class SpinReach:
     admissible: bool  # the object fits the cage at this pose (the cage rule's CageFit.passed)
     reached: float  # the share of the places at which the arm holds the pose within its limits
     conditioning: float  # the median over the places of the task's conditioning (0 where not held)
+    exact: float  # the share of the places at which it holds the axis within EXACT_AXIS_DEG too
 
 
 def spin_reach(
@@ -193,12 +207,13 @@ def spin_reach(
     for spin in spins_deg:
         rotation = spun(params.desired_rotation, spin)
         fit = cage_fit(ff, rotation, params.object_half_length, spin)
-        reached, conditioning = 0.0, 0.0
+        reached, conditioning, exact = 0.0, 0.0, 0.0
         if fit.passed:
             found = [grasp_posture(robot, c, up, attractor, rotation, starts) for c in centres]
             reached = sum(f is not None for f in found) / len(found)
             conditioning = float(np.median([0.0 if f is None else f.conditioning for f in found]))
-        out.append(SpinReach(float(spin), fit.clearance, fit.passed, reached, conditioning))
+            exact = sum(f is not None and f.axis_error_deg <= EXACT_AXIS_DEG for f in found) / len(found)
+        out.append(SpinReach(float(spin), fit.clearance, fit.passed, reached, conditioning, exact))
     return out
 
 

@@ -100,6 +100,8 @@ def test_the_bottles_spin_is_the_one_the_cage_admits_and_the_arm_holds_best_belo
     own, robots = by_spin[0.0], by_spin[15.0]
     assert own.admissible and robots.admissible and own.reached == 1.0
     assert own.conditioning > 0.04 and robots.conditioning < 0.005, (own, robots)
+    # the scenario's pose is held exactly there; the robot's 40° only with the axis off (the fit on a limit)
+    assert own.exact == 1.0 and robots.exact == 0.0, (own, robots)
     assert choose_grasp_spin(reaches) == own
     assert choose_grasp_spin([by_spin[-20.0], by_spin[-5.0]]) is None
 
@@ -145,9 +147,30 @@ def test_a_grasp_posture_holds_the_pose_it_is_found_for(neodavid: RobotSpec) -> 
     found = grasp_posture(robot, centre, UP, x_star, ff.desired_rotation, solver_starts(robot, 6))
     if found is None:
         return
-    q = neodavid.home()
-    q[: len(neodavid.arm_active)] = found.q
-    hand = robot.frame_pose(q, "hand")
-    assert np.linalg.norm(hand[:3, 3] + hand[:3, :3] @ x_star - centre) < 2.5e-4
-    axis_error = np.degrees(np.arccos(np.clip((hand[:3, :3] @ np.asarray(ff.desired_rotation)[:, 2]) @ UP, -1.0, 1.0)))
-    assert axis_error < 0.4, f"the posture holds the axis {axis_error:.1f}° off"
+    assert found.axis_error_deg < 0.4, f"the posture holds the axis {found.axis_error_deg:.1f}° off"
+
+
+def test_a_grasp_postures_axis_error_is_the_angle_it_holds_the_axis_at(neodavid: RobotSpec) -> None:
+    """``GraspPosture.axis_error_deg`` is the angle between the object's axis and ``ᴴR_d``'s at
+    the fitted joints (forward kinematics), with ``x*`` on the centre; at the tabletop place of
+    the xfail above the fit stops on a limit 14° off, at the roly-poly's place it is exact."""
+    robot = PinocchioRobot(neodavid)
+    n = len(neodavid.arm_active)
+    for name, centre, off in (
+        ("tabletop", np.array([0.3, -0.025, 1.05]), True),
+        ("roly_poly", None, False),
+    ):
+        scenario = load_scenario(f"scenarios/{name}.yaml")
+        ff = scenario.controller.finger_flow
+        place = np.asarray(scenario.setup["object_centre"]) if centre is None else centre
+        x_star = np.array([0.0, 0.0, ff.flow.attractor_height])
+        found = grasp_posture(robot, place, UP, x_star, ff.desired_rotation, solver_starts(robot, 6))
+        assert found is not None
+        q = neodavid.home()
+        q[:n] = found.q
+        hand = robot.frame_pose(q, "hand")
+        assert np.linalg.norm(hand[:3, 3] + hand[:3, :3] @ x_star - place) < 2.5e-4
+        held = hand[:3, :3] @ np.asarray(ff.desired_rotation)[:, 2]
+        angle = float(np.degrees(np.arccos(np.clip(held @ UP, -1.0, 1.0))))
+        assert found.axis_error_deg == pytest.approx(angle, abs=1e-4)  # arccos near 1: ~1e-6°
+        assert (found.axis_error_deg > 10.0 and found.margin < 1e-6) if off else found.axis_error_deg < 0.01
