@@ -185,7 +185,7 @@ class SpinReach:
     admissible: bool  # the object fits the cage at this pose (the cage rule's CageFit.passed)
     reached: float  # the share of the places at which the arm holds the pose within its limits
     conditioning: float  # the median over the places of the task's conditioning (0 where not held)
-    exact: float  # the share of the places at which it holds the axis within EXACT_AXIS_DEG too
+    reached_exactly: float  # the share of the places at which it holds the axis within EXACT_AXIS_DEG too
 
 
 def spin_reach(
@@ -207,13 +207,13 @@ def spin_reach(
     for spin in spins_deg:
         rotation = spun(params.desired_rotation, spin)
         fit = cage_fit(ff, rotation, params.object_half_length, spin)
-        reached, conditioning, exact = 0.0, 0.0, 0.0
+        reached, conditioning, exactly = 0.0, 0.0, 0.0
         if fit.passed:
             found = [grasp_posture(robot, c, up, attractor, rotation, starts) for c in centres]
             reached = sum(f is not None for f in found) / len(found)
             conditioning = float(np.median([0.0 if f is None else f.conditioning for f in found]))
-            exact = sum(f is not None and f.axis_error_deg <= EXACT_AXIS_DEG for f in found) / len(found)
-        out.append(SpinReach(float(spin), fit.clearance, fit.passed, reached, conditioning, exact))
+            exactly = sum(f is not None and f.axis_error_deg <= EXACT_AXIS_DEG for f in found) / len(found)
+        out.append(SpinReach(float(spin), fit.clearance, fit.passed, reached, conditioning, exactly))
     return out
 
 

@@ -172,7 +172,7 @@ def cmd_pose(args: argparse.Namespace) -> dict[str, Any]:
             out[f"spin_{r.spin_deg:+.0f}"] = {
                 "cage_clearance": round(r.cage_clearance, 3),
                 "reached": round(r.reached, 3),
-                "reached_exactly": round(r.exact, 3),  # the axis within EXACT_AXIS_DEG, not only |r| < TOLERANCE
+                "reached_exactly": round(r.reached_exactly, 3),  # the axis within EXACT_AXIS_DEG too
                 "conditioning": round(r.conditioning, 4),
             }
     own = next(r for r in reaches if r.spin_deg == 0.0)

@@ -7,6 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 from fingerflow.robots.grasp_reach import (
+    EXACT_AXIS_DEG,
     GraspPosture,
     grasp_posture,
     solver_starts,
@@ -101,7 +102,7 @@ def test_the_bottles_spin_is_the_one_the_cage_admits_and_the_arm_holds_best_belo
     assert own.admissible and robots.admissible and own.reached == 1.0
     assert own.conditioning > 0.04 and robots.conditioning < 0.005, (own, robots)
     # the scenario's pose is held exactly there; the robot's 40° only with the axis off (the fit on a limit)
-    assert own.exact == 1.0 and robots.exact == 0.0, (own, robots)
+    assert own.reached_exactly == 1.0 and robots.reached_exactly == 0.0, (own, robots)
     assert choose_grasp_spin(reaches) == own
     assert choose_grasp_spin([by_spin[-20.0], by_spin[-5.0]]) is None
 
@@ -147,7 +148,7 @@ def test_a_grasp_posture_holds_the_pose_it_is_found_for(neodavid: RobotSpec) -> 
     found = grasp_posture(robot, centre, UP, x_star, ff.desired_rotation, solver_starts(robot, 6))
     if found is None:
         return
-    assert found.axis_error_deg < 0.4, f"the posture holds the axis {found.axis_error_deg:.1f}° off"
+    assert found.axis_error_deg < EXACT_AXIS_DEG, f"the posture holds the axis {found.axis_error_deg:.1f}° off"
 
 
 def test_a_grasp_postures_axis_error_is_the_angle_it_holds_the_axis_at(neodavid: RobotSpec) -> None:
