@@ -140,15 +140,24 @@ def test_a_grasp_posture_holds_the_pose_it_is_found_for(neodavid: RobotSpec) -> 
     """At a place of the tabletop experiment (seed 2, trial 21: the 0.9 m table), whatever
     posture ``grasp_posture`` returns holds ``x*`` within 0.25 mm and the object's axis within
     0.4° of ``ᴴR_d``'s, as its tolerance says; or it returns none."""
-    scenario = load_scenario("scenarios/tabletop.yaml")
-    ff = scenario.controller.finger_flow
-    x_star = np.array([0.0, 0.0, ff.flow.attractor_height])
-    centre = np.array([0.3, -0.025, 1.05])
-    robot = PinocchioRobot(neodavid)
-    found = grasp_posture(robot, centre, UP, x_star, ff.desired_rotation, solver_starts(robot, 6))
+    found, _, _ = _scenario_posture(PinocchioRobot(neodavid), "tabletop", TABLETOP_PLACE)
     if found is None:
         return
     assert found.axis_error_deg < EXACT_AXIS_DEG, f"the posture holds the axis {found.axis_error_deg:.1f}° off"
+
+
+TABLETOP_PLACE = np.array([0.3, -0.025, 1.05])  # seed 2, trial 21: the exact pose lies beyond a limit
+
+
+def _scenario_posture(
+    robot: PinocchioRobot, name: str, place: np.ndarray
+) -> tuple[GraspPosture | None, np.ndarray, np.ndarray]:
+    """The grasp posture at ``place`` for the shipped scenario ``name``'s ``x*`` and ``ᴴR_d``:
+    ``(posture, x*, ᴴR_d)``."""
+    ff = load_scenario(f"scenarios/{name}.yaml").controller.finger_flow
+    x_star = np.array([0.0, 0.0, ff.flow.attractor_height])
+    rotation = np.asarray(ff.desired_rotation)
+    return grasp_posture(robot, place, UP, x_star, rotation, solver_starts(robot, 6)), x_star, rotation
 
 
 def test_a_grasp_postures_axis_error_is_the_angle_it_holds_the_axis_at(neodavid: RobotSpec) -> None:
@@ -157,21 +166,15 @@ def test_a_grasp_postures_axis_error_is_the_angle_it_holds_the_axis_at(neodavid:
     the xfail above the fit stops on a limit 14° off, at the roly-poly's place it is exact."""
     robot = PinocchioRobot(neodavid)
     n = len(neodavid.arm_active)
-    for name, centre, off in (
-        ("tabletop", np.array([0.3, -0.025, 1.05]), True),
-        ("roly_poly", None, False),
-    ):
-        scenario = load_scenario(f"scenarios/{name}.yaml")
-        ff = scenario.controller.finger_flow
-        place = np.asarray(scenario.setup["object_centre"]) if centre is None else centre
-        x_star = np.array([0.0, 0.0, ff.flow.attractor_height])
-        found = grasp_posture(robot, place, UP, x_star, ff.desired_rotation, solver_starts(robot, 6))
+    roly_poly = np.asarray(load_scenario("scenarios/roly_poly.yaml").setup["object_centre"])
+    for name, place, off in (("tabletop", TABLETOP_PLACE, True), ("roly_poly", roly_poly, False)):
+        found, x_star, rotation = _scenario_posture(robot, name, place)
         assert found is not None
         q = neodavid.home()
         q[:n] = found.q
         hand = robot.frame_pose(q, "hand")
         assert np.linalg.norm(hand[:3, 3] + hand[:3, :3] @ x_star - place) < 2.5e-4
-        held = hand[:3, :3] @ np.asarray(ff.desired_rotation)[:, 2]
+        held = hand[:3, :3] @ rotation[:, 2]
         angle = float(np.degrees(np.arccos(np.clip(held @ UP, -1.0, 1.0))))
         assert found.axis_error_deg == pytest.approx(angle, abs=1e-4)  # arccos near 1: ~1e-6°
         assert (found.axis_error_deg > 10.0 and found.margin < 1e-6) if off else found.axis_error_deg < 0.01
