@@ -38,16 +38,18 @@ def cmd_closing(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def cmd_reach(args: argparse.Namespace) -> dict[str, Any]:
+    from fingerflow.controllers.params import IKParams
     from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
     from fingerflow.robots.pinocchio_model import PinocchioRobot
 
     spec = load_spec(args.name)
+    margin = IKParams.for_robot(spec).limit_margin  # the IK never commands a joint nearer its limit
     params = FingerFlow.from_yaml(args.params).params if args.params else spec.finger_flow
     robot = PinocchioRobot(spec)
     starts = solver_starts(robot, args.starts)
     centre = np.asarray(args.centre, dtype=float)
     x_star = np.array([0.0, 0.0, params.flow.attractor_height])
-    found = grasp_posture(robot, centre, np.array([0.0, 0.0, 1.0]), x_star, params.desired_rotation, starts)
+    found = grasp_posture(robot, centre, np.array([0.0, 0.0, 1.0]), x_star, params.desired_rotation, starts, margin)
     figures: dict[str, Any] = {"robot": spec.name, "centre_m": centre.tolist(), "reached": found is not None}
     if found is not None:
         figures.update(
@@ -55,7 +57,7 @@ def cmd_reach(args: argparse.Namespace) -> dict[str, Any]:
                 "posture_rad": dict(zip(spec.arm_active, np.round(found.q, 4).tolist(), strict=True)),
                 "limit_margin_rad": round(found.margin, 4),
                 "conditioning": round(found.conditioning, 4),
-                "axis_error_deg": round(found.axis_error_deg, 2),  # off ᴴR_d's where the fit stops on a limit
+                "axis_error_deg": round(found.axis_error_deg, 3),  # off ᴴR_d's, within EXACT_AXIS_DEG
             }
         )
     return figures

@@ -45,20 +45,19 @@ from fingerflow.controller import FingerFlow
 from fingerflow.params import spun
 
 POSITION_SCALE = 5e-4  # σ [m]: a position residual of σ weighs as much as a unit axis error
-# |r| below this counts as reached: x* within 0.25 mm; the axis part is a unit-vector difference,
-# so the bound lets the axis lie up to 29° off (the chord 0.5) where the exact pose is beyond a
-# limit and the bounded fit stops on it (GraspPosture.axis_error_deg says how far; docs/results.md,
-# version 0.25.0, "The experiments' places"; tests/robots/test_grasp_reach.py pins it)
-TOLERANCE = 0.5
-EXACT_AXIS_DEG = 0.4  # a posture whose axis lies within this of ᴴR_d's holds the pose exactly [deg]
+POSITION_TOLERANCE = 2.5e-4  # [m]: x* within this of the object's centre counts as held
+# the object's axis within this of ᴴR_d's counts as held [deg]. Before 0.26.0 one bound of 0.5 on
+# the whole residual passed an axis up to 29° off where the exact pose lies beyond a limit and the
+# bounded fit stops on it: 24-27 of the tabletop's 50 places (docs/results.md, version 0.25.0,
+# "The experiments' places"; tests/robots/test_grasp_reach.py)
+EXACT_AXIS_DEG = 0.4
 
 
 @dataclass(frozen=True)
 class GraspPosture:
     """The active joints [rad] holding the object at the grasp pose, their smallest distance
     to a position limit [rad], the task's conditioning there and the angle [deg] between the
-    object's axis and ``ᴴR_d``'s at that posture (0 where the pose is held exactly; up to 29°
-    where the fit stops on a limit and :data:`TOLERANCE` still passes it)."""
+    object's axis and ``ᴴR_d``'s at that posture (at most the tolerance it was found with)."""
 
     q: FloatArray
     margin: float
@@ -82,13 +81,18 @@ def grasp_posture(
     attractor: FloatArray,
     desired_rotation: FloatArray,
     starts: list[FloatArray],
+    min_margin: float = 0.0,
+    axis_tolerance_deg: float = EXACT_AXIS_DEG,
 ) -> GraspPosture | None:
     """Of the grasp postures found from ``starts`` (active joints [rad]), the one farthest from
-    the limits; ``None`` if none reaches the residual's tolerance within the limits with the arm
-    and hand clear of the robot's own body (:meth:`PinocchioRobot.body_gap` ≥ 0: a posture with
-    the forearm in the torso is not one the arm can take). ``centre`` [m] and the unit ``axis``
-    are the object's in the world, ``attractor`` is ``x*`` [m] in ``{H}``, ``desired_rotation``
-    ``ᴴR_d``."""
+    the limits; ``None`` if none holds the pose (``x*`` within :data:`POSITION_TOLERANCE` of the
+    centre, the axis within ``axis_tolerance_deg`` [deg] of ``ᴴR_d``'s: by default
+    :data:`EXACT_AXIS_DEG`, the pose itself) at least ``min_margin`` [rad] inside every limit
+    with the arm and hand clear of the robot's own body (:meth:`PinocchioRobot.body_gap` ≥ 0: a
+    posture with the forearm in the torso is not one the arm can take). ``centre`` [m] and the
+    unit ``axis`` are the object's in the world, ``attractor`` is ``x*`` [m] in ``{H}``,
+    ``desired_rotation`` ``ᴴR_d``; ``min_margin`` is the IK's ``limit_margin`` where the arm is
+    to reach the posture itself (it never commands a joint nearer its limit)."""
     spec = robot.spec
     n = len(spec.arm_active)
     lim = robot.limits()
@@ -96,6 +100,7 @@ def grasp_posture(
     q_full = spec.home()
     c, a = np.asarray(centre, dtype=float), np.asarray(axis, dtype=float)
     x_star, axis_hand = np.asarray(attractor, dtype=float), np.asarray(desired_rotation)[:, 2]
+    max_chord = 2.0 * math.sin(math.radians(axis_tolerance_deg) / 2.0)
 
     def residual(q: FloatArray) -> FloatArray:
         q_full[:n] = q
@@ -106,17 +111,18 @@ def grasp_posture(
     best: GraspPosture | None = None
     for start in starts:
         fit = least_squares(residual, np.clip(start, lower, upper), bounds=(lower, upper))
-        if float(np.linalg.norm(fit.fun)) < TOLERANCE:
-            margin = float(np.min(np.minimum(fit.x - lower, upper - fit.x)))
-            q_full[:n] = fit.x
-            if (best is None or margin > best.margin) and robot.body_gap(q_full) >= 0.0:
-                chord = min(float(np.linalg.norm(fit.fun[3:])), 2.0)
-                best = GraspPosture(
-                    q=fit.x,
-                    margin=margin,
-                    conditioning=task_conditioning(robot, q_full, x_star, axis_hand),
-                    axis_error_deg=math.degrees(2.0 * math.asin(chord / 2.0)),
-                )
+        chord = float(np.linalg.norm(fit.fun[3:]))
+        if float(np.linalg.norm(fit.fun[:3])) * POSITION_SCALE >= POSITION_TOLERANCE or chord > max_chord:
+            continue
+        margin = float(np.min(np.minimum(fit.x - lower, upper - fit.x)))
+        q_full[:n] = fit.x
+        if margin >= min_margin and (best is None or margin > best.margin) and robot.body_gap(q_full) >= 0.0:
+            best = GraspPosture(
+                q=fit.x,
+                margin=margin,
+                conditioning=task_conditioning(robot, q_full, x_star, axis_hand),
+                axis_error_deg=math.degrees(2.0 * math.asin(chord / 2.0)),
+            )
     return best
 
 
@@ -151,9 +157,9 @@ def posture_placing_object(
     upper: FloatArray,
 ) -> FloatArray | None:
     """The active joints nearest ``near`` [rad] at which the point ``centre`` [m] (world) lies
-    at ``x_hand`` [m] in ``{H}``; ``None`` if none is found within ``TOLERANCE`` (x_hand within
-    ~0.25 mm). Only the first ``len(lower)`` joints move, within ``[lower, upper]``; the rest
-    keep ``near``'s values. A start of a trial: the object where it stands, the hand drawn
+    at ``x_hand`` [m] in ``{H}``; ``None`` if none is found within :data:`POSITION_TOLERANCE`.
+    Only the first ``len(lower)`` joints move, within ``[lower, upper]``; the rest keep
+    ``near``'s values. A start of a trial: the object where it stands, the hand drawn
     around it. Minimises ``|(R_Hᵀ (c - p_H) - x_hand) / σ|² + |q - near|²``."""
     spec = robot.spec
     n, m = len(spec.arm_active), len(lower)
@@ -168,7 +174,7 @@ def posture_placing_object(
         return np.concatenate([(hand[:3, :3].T @ (c - hand[:3, 3]) - x) / POSITION_SCALE, q - start])
 
     fit = least_squares(residual, np.clip(start, lower, upper), bounds=(lower, upper))
-    if float(np.linalg.norm(fit.fun[:3])) >= TOLERANCE:
+    if float(np.linalg.norm(fit.fun[:3])) * POSITION_SCALE >= POSITION_TOLERANCE:
         return None
     found: FloatArray = np.concatenate([fit.x, np.asarray(near, dtype=float)[m:]])
     return found
@@ -183,9 +189,8 @@ class SpinReach:
     spin_deg: float  # θ [deg], a turn of the scenario's own ᴴR_d
     cage_clearance: float
     admissible: bool  # the object fits the cage at this pose (the cage rule's CageFit.passed)
-    reached: float  # the share of the places at which the arm holds the pose within its limits
+    reached: float  # the share of the places at which the arm holds the pose (grasp_posture)
     conditioning: float  # the median over the places of the task's conditioning (0 where not held)
-    reached_exactly: float  # the share of the places at which it holds the axis within EXACT_AXIS_DEG too
 
 
 def spin_reach(
@@ -194,10 +199,12 @@ def spin_reach(
     centres: list[FloatArray],
     spins_deg: list[float],
     starts: list[FloatArray],
+    min_margin: float = 0.0,
 ) -> list[SpinReach]:
     """:class:`SpinReach` of each spin ``θ`` [deg] of ``ff``'s ``ᴴR_d`` for the upright
-    object (``ff``'s ``r_o`` and half-length) at ``centres`` [m, world]; the arm's figures are
-    taken only where the cage rule passes (else 0)."""
+    object (``ff``'s ``r_o`` and half-length) at ``centres`` [m, world], the postures at least
+    ``min_margin`` [rad] inside the limits; the arm's figures are taken only where the cage
+    rule passes (else 0)."""
     from fingerflow.cage import cage_fit
 
     params = ff.params
@@ -207,21 +214,20 @@ def spin_reach(
     for spin in spins_deg:
         rotation = spun(params.desired_rotation, spin)
         fit = cage_fit(ff, rotation, params.object_half_length, spin)
-        reached, conditioning, exactly = 0.0, 0.0, 0.0
+        reached, conditioning = 0.0, 0.0
         if fit.passed:
-            found = [grasp_posture(robot, c, up, attractor, rotation, starts) for c in centres]
+            found = [grasp_posture(robot, c, up, attractor, rotation, starts, min_margin) for c in centres]
             reached = sum(f is not None for f in found) / len(found)
             conditioning = float(np.median([0.0 if f is None else f.conditioning for f in found]))
-            exactly = sum(f is not None and f.axis_error_deg <= EXACT_AXIS_DEG for f in found) / len(found)
-        out.append(SpinReach(float(spin), fit.clearance, fit.passed, reached, conditioning, exactly))
+        out.append(SpinReach(float(spin), fit.clearance, fit.passed, reached, conditioning))
     return out
 
 
 def choose_grasp_spin(reaches: list[SpinReach]) -> SpinReach | None:
     """The grasp pose's reach rule: of the spins the cage rule admits, the one the arm holds
-    best (the largest median conditioning; on a tie the smallest turn). ``None`` if the cage
-    admits none."""
+    at the most places, then best (the largest median conditioning; on a tie the smallest
+    turn). ``None`` if the cage admits none."""
     admissible = [r for r in reaches if r.admissible]
     if not admissible:
         return None
-    return max(admissible, key=lambda r: (round(r.conditioning, 6), -abs(r.spin_deg)))
+    return max(admissible, key=lambda r: (round(r.reached, 6), round(r.conditioning, 6), -abs(r.spin_deg)))

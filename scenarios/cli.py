@@ -160,7 +160,8 @@ def cmd_pose(args: argparse.Namespace) -> dict[str, Any]:
         assert placed is not None  # the scenario has an object
         centres.append(np.asarray(placed.position))
     spins = sorted({0.0, *(float(s) for s in np.arange(-90.0, 90.0, args.step))})  # the scenario's own among them
-    reaches = spin_reach(robot, FingerFlow(scenario.controller.finger_flow), centres, spins, solver_starts(robot, 6))
+    ff = FingerFlow(scenario.controller.finger_flow)
+    reaches = spin_reach(robot, ff, centres, spins, solver_starts(robot, 6), scenario.controller.ik.limit_margin)
     out: dict[str, Any] = {
         "robot": robot.spec.name,
         "scenario": scenario.name,
@@ -172,7 +173,6 @@ def cmd_pose(args: argparse.Namespace) -> dict[str, Any]:
             out[f"spin_{r.spin_deg:+.0f}"] = {
                 "cage_clearance": round(r.cage_clearance, 3),
                 "reached": round(r.reached, 3),
-                "reached_exactly": round(r.reached_exactly, 3),  # the axis within EXACT_AXIS_DEG too
                 "conditioning": round(r.conditioning, 4),
             }
     own = next(r for r in reaches if r.spin_deg == 0.0)

@@ -34,7 +34,7 @@ from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams, SequencePar
 from fingerflow.robots.load import available, load_spec
 from fingerflow.robots.scene import GraspObject
 from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec
-from fingerflow.scenarios.task import TASKS, task_for
+from fingerflow.scenarios.task import COMMON_SETUP, TASKS, task_for
 from fingerflow.scenarios.tracker import TrackerParams
 
 from fingerflow._yaml import ConfigError, Fields, load_mapping
@@ -128,7 +128,7 @@ def _setup(kind: str, data: Any) -> dict[str, Any]:
     task = task_for(kind)
     f = Fields(data if data is not None else {}, "setup")
     out: dict[str, Any] = {}
-    for key, default in task.setup_defaults.items():
+    for key, default in {**COMMON_SETUP, **task.setup_defaults}.items():
         if isinstance(default, str):
             out[key] = f.text(key, task.choices[key], default)
         elif isinstance(default, list):
@@ -138,7 +138,7 @@ def _setup(kind: str, data: Any) -> dict[str, Any]:
         elif isinstance(default, int):
             out[key] = _whole(f, key, default, 1, 1000)
         else:
-            out[key] = f.number(key, default, minimum=0.0)
+            out[key] = f.number(key, default, minimum=0.0, maximum=180.0 if key == "grasp_reach_axis_deg" else None)
     f.done()
     return out
 

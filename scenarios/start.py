@@ -252,17 +252,31 @@ def _posture_placing(
     return posture_placing_object(robot, centre, x_hand, near, *_start_box(robot))
 
 
+_GRASP_POSTURES: dict[str, GraspPosture | None] = {}
+
+
 def _grasp_posture_at(
     robot: PinocchioRobot, scenario: Scenario, centre: FloatArray, axis: FloatArray
 ) -> GraspPosture | None:
     """The arm's posture holding the object (centre [m], unit axis, world) at the scenario's
-    grasp pose (``x*``, ``ᴴR_d``'s axis) within its limits, or ``None`` where there is none
-    (:func:`fingerflow.robots.grasp_reach.grasp_posture`)."""
+    grasp pose (``x*``, ``ᴴR_d``'s axis) by the start rule (``setup.grasp_reach_axis_deg``,
+    ``setup.grasp_reach_margin``: ``scenarios/task.py``), or ``None`` where there is none
+    (:func:`fingerflow.robots.grasp_reach.grasp_posture`; found once per place and process: the
+    tabletop's grid puts many trials at one place)."""
     from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
 
     params = scenario.controller.finger_flow
     attractor = np.array([0.0, 0.0, params.flow.attractor_height])
-    return grasp_posture(robot, centre, axis, attractor, params.desired_rotation, solver_starts(robot, 6))
+    margin, tolerance = scenario.setup["grasp_reach_margin"], scenario.setup["grasp_reach_axis_deg"]
+    lim = robot.limits()  # a robot is its name, active joints and limits here (the studies' arm variants)
+    arm = (robot.spec.name, robot.spec.arm_active, lim.lower.tolist(), lim.upper.tolist())
+    pose = (params.desired_rotation.tolist(), attractor.tolist())
+    key = repr((arm, centre.tolist(), axis.tolist(), pose, margin, tolerance))
+    if key not in _GRASP_POSTURES:
+        _GRASP_POSTURES[key] = grasp_posture(
+            robot, centre, axis, attractor, params.desired_rotation, solver_starts(robot, 6), margin, tolerance
+        )
+    return _GRASP_POSTURES[key]
 
 
 def _check_grasp_reach(robot: PinocchioRobot, scenario: Scenario, centre: FloatArray) -> None:
@@ -343,7 +357,11 @@ def _unreachable(
     its rest under the anchor; before 0.22.0 only its start was checked, and 13 of the 50
     swinging-bottle starts of seed 0 swung about a rest where the arm cannot hold it: behind the
     shoulder, a hand's width in front of it, across the body or at the arm's length)."""
-    placed_by = "setup.table_centre and setup.grid_span" if scenario.kind == "tabletop" else "setup.start_distance"
+    placed_by = (
+        "setup.table_centre, setup.grid_span and setup.table_heights"
+        if scenario.kind == "tabletop"
+        else "setup.start_distance"
+    )
     bottle = placed.bottle
     if float(np.linalg.norm(np.asarray(bottle.position) - shoulder)) > reach:
         return f"object beyond the arm's reach of {reach:.2f} m ({placed_by})"
@@ -353,7 +371,8 @@ def _unreachable(
             if _grasp_posture_at(robot, scenario, np.asarray(centre), axis) is None:
                 return (
                     f"the arm cannot hold the object at the grasp pose {where} within its limits and "
-                    f"clear of its body ({placed_by}, or controller.finger_flow.desired_rotation)"
+                    f"clear of its body ({placed_by}, setup.grasp_reach_axis_deg, or "
+                    "controller.finger_flow.desired_rotation)"
                 )
     scene = Scene(table=placed.table, bottle=bottle, **placed.scene_options)
     if not _clear_start(robot.spec, scene, q, scenario.tracker.min_visible):

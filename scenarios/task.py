@@ -88,6 +88,16 @@ class Episode:
     released: bool = False
 
 
+# Every kind's start rule (scenarios/start.py): Sec. 6 places the bottle "always within the reachable
+# space of the robot", for Finger Flow's fixed grasp pose the places where the arm puts x* on the
+# object's centre with the object's axis within grasp_reach_axis_deg [deg] of ᴴR_d's, every joint
+# grasp_reach_margin [rad] inside its limits. 29° and 0 rad are the rule every experiment was drawn
+# with (until 0.25.0 one bound of 0.5 on the fit's whole residual, said to be 0.4°); 0.4° and the
+# IK's 0.02 rad hold the pose itself, on which the 5 joints reach no place of the 0.9 m table
+# (docs/results.md, version 0.26.0, "The start rule held exactly").
+COMMON_SETUP: dict[str, float] = {"grasp_reach_axis_deg": 29.0, "grasp_reach_margin": 0.0}
+
+
 class Task:
     """The hooks of a scenario kind (module docstring); the base class disturbs nothing."""
 

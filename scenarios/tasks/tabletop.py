@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from typing import Any, ClassVar
 
@@ -34,6 +35,10 @@ class Tabletop(Task):
         cx, cy = setup["table_centre"]
         centre = np.array([cx + grid[i], cy + grid[j], height + bottle.height / 2])
         table = Table(position=(float(cx), float(cy)), height=height)
+        # the square grid's corners lie off the round top from grid_span 0.265 m (before 0.26.0 a
+        # bottle drawn there stood with its centre past the table's edge)
+        if math.hypot(grid[i], grid[j]) > table.radius - bottle.radius:
+            return "grid cell off the round table's top (setup.grid_span)"
         x_hand = hand[:3, :3].T @ (centre - hand[:3, 3])
         low, high = setup["start_distance"]
         if not low <= float(np.linalg.norm(x_hand - draw.attractor)) <= high:

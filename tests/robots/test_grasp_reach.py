@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from fingerflow.controllers.params import IKParams
 from fingerflow.robots.grasp_reach import (
     EXACT_AXIS_DEG,
     GraspPosture,
@@ -84,7 +85,8 @@ def test_the_bottles_spin_is_the_one_the_cage_admits_and_the_arm_holds_best_belo
 ) -> None:
     """The experiments' 30 cm bottle on the tabletop: of the grasp pose's spins, the cage rule
     admits 21-50° (20°: clearance 0.998) and, on places of the 1 m table, the arm holds the
-    scenario's 25° (conditioning ~0.05) where the robot's 40° is singular; 5° and 20° are out."""
+    scenario's 25° (conditioning ~0.05) where it cannot hold the robot's 40° (before 0.26.0 the
+    fit passed it on a limit, the axis off, singular); 5° and 20° are out."""
     from fingerflow.robots.grasp_reach import choose_grasp_spin, spin_reach
 
     from fingerflow.controller import FingerFlow
@@ -99,51 +101,57 @@ def test_the_bottles_spin_is_the_one_the_cage_admits_and_the_arm_holds_best_belo
     assert not by_spin[-20.0].admissible and not by_spin[-5.0].admissible
     assert by_spin[-5.0].cage_clearance == pytest.approx(0.998, abs=1e-3) and by_spin[-5.0].reached == 0.0
     own, robots = by_spin[0.0], by_spin[15.0]
-    assert own.admissible and robots.admissible and own.reached == 1.0
-    assert own.conditioning > 0.04 and robots.conditioning < 0.005, (own, robots)
-    # the scenario's pose is held exactly there; the robot's 40° only with the axis off (the fit on a limit)
-    assert own.reached_exactly == 1.0 and robots.reached_exactly == 0.0, (own, robots)
+    assert own.admissible and robots.admissible and own.reached == 1.0 and robots.reached == 0.0
+    assert own.conditioning > 0.04 and robots.conditioning == 0.0, (own, robots)
     assert choose_grasp_spin(reaches) == own
     assert choose_grasp_spin([by_spin[-20.0], by_spin[-5.0]]) is None
 
 
-def test_a_grasp_posture_keeps_the_arm_clear_of_the_robots_own_body(neodavid: RobotSpec) -> None:
-    """A bottle on the tabletop's 0.9 m table at (0.15, 0.05) m, a hand's width in front of the
-    chest: the grasp posture within the limits there puts the forearm 3 cm into the torso, so
-    the arm cannot take it (before 0.22.0 the tabletop's trials 24 and 45, seed 0, started there
-    and stalled with the forearm pressed on the torso, at the joints of the last line below); a
-    place on the same table farther out keeps its posture. The body gap is positive with the arm
-    at home, hanging beside the torso."""
+def test_a_grasp_posture_keeps_the_arm_clear_of_the_robots_own_body(
+    neodavid: RobotSpec, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A bottle on the tabletop's 1 m table at (0.1, 0.05) m, a hand's width in front of the
+    chest: the arm holds the pose there within its limits only with the forearm 17 mm into the
+    torso, so it cannot take it (before 0.22.0 the tabletop's trials 24 and 45, seed 0, started
+    at such a place and stalled with the forearm pressed on the torso, at the joints of the
+    last line below); 5 cm farther out the posture is clear. The body gap is positive with the
+    arm at home, hanging beside the torso."""
     robot = PinocchioRobot(neodavid)
     assert 0.005 < robot.body_gap(neodavid.home()) < 0.05
-    scenario = load_scenario("scenarios/tabletop.yaml")
-    params = scenario.controller.finger_flow
-    x_star = np.array([0.0, 0.0, params.flow.attractor_height])
-    rotation, starts = params.desired_rotation, solver_starts(robot, 6)
-    assert grasp_posture(robot, np.array([0.15, 0.05, 1.05]), UP, x_star, rotation, starts) is None
-    held = grasp_posture(robot, np.array([0.45, -0.025, 1.05]), UP, x_star, rotation, starts)
+    _, x_star, rotation = _scenario_posture(robot, "tabletop", TABLETOP_PLACE)
+    starts = solver_starts(robot, 6)
+    chest, out = np.array([0.1, 0.05, 1.15]), np.array([0.15, 0.05, 1.15])
+    assert grasp_posture(robot, chest, UP, x_star, rotation, starts) is None
+    held = grasp_posture(robot, out, UP, x_star, rotation, starts)
     assert held is not None
     q = neodavid.home()
     q[: len(held.q)] = held.q
     assert robot.body_gap(q) >= 0.0
+    with monkeypatch.context() as body_ignored:
+        body_ignored.setattr(robot, "body_gap", lambda q: 1.0)
+        into = grasp_posture(robot, chest, UP, x_star, rotation, starts)
+    assert into is not None
+    q[: len(into.q)] = into.q
+    assert -0.03 < robot.body_gap(q) < 0.0, "the pose at the chest is refused for the body, not the limits"
     q[:5] = [-0.066, 0.115, 0.661, 1.594, 0.096]  # trial 45's arm 3 s in, stalled on the torso
     assert -0.01 < robot.body_gap(q) < 0.0  # in MuJoCo the forearm 3 mm into it, pressing 690 N
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known miss (docs/results.md, 0.25.0, 'The experiments' places'): the fit's one bound of "
-    "0.5 on the whole residual admits a posture whose axis lies up to 29° off where the exact pose "
-    "is beyond a joint limit; the tabletop's place below holds it 14° off",
-)
 def test_a_grasp_posture_holds_the_pose_it_is_found_for(neodavid: RobotSpec) -> None:
-    """At a place of the tabletop experiment (seed 2, trial 21: the 0.9 m table), whatever
-    posture ``grasp_posture`` returns holds ``x*`` within 0.25 mm and the object's axis within
-    0.4° of ``ᴴR_d``'s, as its tolerance says; or it returns none."""
-    found, _, _ = _scenario_posture(PinocchioRobot(neodavid), "tabletop", TABLETOP_PLACE)
-    if found is None:
-        return
-    assert found.axis_error_deg < EXACT_AXIS_DEG, f"the posture holds the axis {found.axis_error_deg:.1f}° off"
+    """At a place of the tabletop experiment (seed 2, trial 21: the 0.9 m table) the exact pose
+    lies beyond a joint limit: ``grasp_posture`` finds none (before 0.26.0 one bound of 0.5 on
+    the whole residual passed the fit that stops on the limit, the axis 14° off; docs/results.md,
+    0.25.0, "The experiments' places"). Where it finds one the axis is within
+    :data:`EXACT_AXIS_DEG` and ``x*`` within 0.25 mm (the next test); with the IK's margin asked
+    for, every joint is that far inside its limits."""
+    robot = PinocchioRobot(neodavid)
+    found, x_star, rotation = _scenario_posture(robot, "tabletop", TABLETOP_PLACE)
+    assert found is None, f"the posture holds the axis {found.axis_error_deg:.1f}° off"
+    margin = IKParams.for_robot(neodavid).limit_margin
+    on_a_limit = np.array([0.2, 0.125, 1.15])  # the 1 m table: the pose held with a joint on its limit
+    found = grasp_posture(robot, on_a_limit, UP, x_star, rotation, solver_starts(robot, 6))
+    assert found is not None and found.margin < margin
+    assert grasp_posture(robot, on_a_limit, UP, x_star, rotation, solver_starts(robot, 6), margin) is None
 
 
 TABLETOP_PLACE = np.array([0.3, -0.025, 1.05])  # seed 2, trial 21: the exact pose lies beyond a limit
@@ -162,12 +170,12 @@ def _scenario_posture(
 
 def test_a_grasp_postures_axis_error_is_the_angle_it_holds_the_axis_at(neodavid: RobotSpec) -> None:
     """``GraspPosture.axis_error_deg`` is the angle between the object's axis and ``ᴴR_d``'s at
-    the fitted joints (forward kinematics), with ``x*`` on the centre; at the tabletop place of
-    the xfail above the fit stops on a limit 14° off, at the roly-poly's place it is exact."""
+    the fitted joints (forward kinematics), with ``x*`` on the centre, at a place of the 1 m
+    table and at the roly-poly's."""
     robot = PinocchioRobot(neodavid)
     n = len(neodavid.arm_active)
     roly_poly = np.asarray(load_scenario("scenarios/roly_poly.yaml").setup["object_centre"])
-    for name, place, off in (("tabletop", TABLETOP_PLACE, True), ("roly_poly", roly_poly, False)):
+    for name, place in (("tabletop", np.array([0.25, -0.1, 1.15])), ("roly_poly", roly_poly)):
         found, x_star, rotation = _scenario_posture(robot, name, place)
         assert found is not None
         q = neodavid.home()
@@ -177,4 +185,4 @@ def test_a_grasp_postures_axis_error_is_the_angle_it_holds_the_axis_at(neodavid:
         held = hand[:3, :3] @ rotation[:, 2]
         angle = float(np.degrees(np.arccos(np.clip(held @ UP, -1.0, 1.0))))
         assert found.axis_error_deg == pytest.approx(angle, abs=1e-4)  # arccos near 1: ~1e-6°
-        assert (found.axis_error_deg > 10.0 and found.margin < 1e-6) if off else found.axis_error_deg < 0.01
+        assert found.axis_error_deg <= EXACT_AXIS_DEG

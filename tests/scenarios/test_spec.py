@@ -59,7 +59,9 @@ def test_a_tabletop_out_of_reach_blames_the_table_not_the_distance(tmp_path: Pat
     scenario = load_scenario(path)
     with pytest.raises(ValueError, match=r"found no start.*setup\.table_centre") as error:
         draw_setup(scenario, 0, PinocchioRobot(scenario.robot), tries=50)
-    assert "of the draws: 50 " in str(error.value)
+    reasons = str(error.value).split("of the draws: ")[1].split("; ")
+    assert sum(int(r.split(" ", 1)[0]) for r in reasons) == 50
+    assert all("setup.table_centre" in r or "setup.grid_span" in r for r in reasons), reasons
 
 
 def test_a_nested_override_keeps_the_defaults_beside_it(tmp_path: Path) -> None:

@@ -330,7 +330,8 @@ def test_a_drawn_object_lies_where_the_arm_can_hold_it_at_the_grasp_pose(tmp_pat
         centre = np.asarray(bottle.position)
         assert np.linalg.norm(centre[:2] - [0.3, 0.2]) > 1e-3 and np.linalg.norm(centre[:2] - [0.15, 0.275]) > 1e-3
         axis = np.asarray(bottle.orientation)[:, 2]
-        assert grasp_posture(robot, centre, axis, x_star, params.desired_rotation, solver_starts(robot, 6))
+        rule = scenario.setup["grasp_reach_axis_deg"]  # the start rule's, not the pose itself
+        assert grasp_posture(robot, centre, axis, x_star, params.desired_rotation, solver_starts(robot, 6), 0.0, rule)
     # the places as the kind puts them, over which `fingerflow pose` chooses the grasp pose
     unchecked = draw_setup(scenario, 1, robot, hold_check=False).scene.bottle
     assert unchecked is not None and np.allclose(unchecked.position[:2], [0.3, 0.2])
@@ -343,6 +344,36 @@ def test_a_drawn_object_lies_where_the_arm_can_hold_it_at_the_grasp_pose(tmp_pat
     )
     with pytest.raises(ValueError, match=r"cannot hold the object at the grasp pose there .*setup.table_centre"):
         draw_setup(far, 0, robot, tries=20)
+
+
+def test_the_start_rule_can_ask_for_the_grasp_pose_itself(tmp_path: Path) -> None:
+    """``setup.grasp_reach_axis_deg`` 0.4 and ``grasp_reach_margin`` 0.02 (the IK's) admit only
+    places where the arm holds the grasp pose itself, every joint off its limits by the IK's
+    margin: on the paper's 0.9 m table (the tabletop's trial 0) the 5 joints hold it nowhere, and
+    the draw says which field decides; on the 1.1 m table (trial 2) the place it draws is held so.
+    The shipped rule (29°, 0 rad) is the one every experiment was drawn with."""
+    from fingerflow.robots.grasp_reach import grasp_posture, solver_starts
+    from fingerflow.robots.pinocchio_model import PinocchioRobot
+    from fingerflow.scenarios.start import draw_setup
+
+    shipped = load_mapping(SHIPPED["tabletop"])
+    rule = {"grasp_reach_axis_deg": 0.4, "grasp_reach_margin": 0.02}
+    scenario = scenario_from_dict({**shipped, "setup": {**shipped["setup"], **rule}}, tmp_path)
+    assert scenario_from_dict(shipped, tmp_path).setup["grasp_reach_axis_deg"] == 29.0
+    robot = PinocchioRobot(scenario.robot)
+    with pytest.raises(
+        ValueError, match=r"cannot hold the object at the grasp pose there .*setup.grasp_reach_axis_deg"
+    ):
+        draw_setup(scenario, 0, robot, tries=100)
+    bottle = draw_setup(scenario, 2, robot).scene.bottle
+    assert bottle is not None and bottle.position[2] == pytest.approx(1.1 + 0.15, abs=1e-3)
+    params = scenario.controller.finger_flow
+    x_star = np.array([0.0, 0.0, params.flow.attractor_height])
+    centre, axis = np.asarray(bottle.position), np.asarray(bottle.orientation)[:, 2]
+    found = grasp_posture(robot, centre, axis, x_star, params.desired_rotation, solver_starts(robot, 6), 0.02)
+    assert found is not None and found.axis_error_deg <= 0.4 and found.margin >= 0.02
+    with pytest.raises(ConfigError, match=r"setup.grasp_reach_axis_deg"):
+        scenario_from_dict({**shipped, "setup": {"grasp_reach_axis_deg": -1.0}}, tmp_path)
 
 
 @pytest.mark.parametrize(
@@ -383,7 +414,8 @@ def test_a_moving_object_moves_about_where_the_arm_can_hold_it(
     assert np.allclose(unchecked, before, atol=0.01)
     assert np.linalg.norm(checked - unchecked) > 0.05
     upright = np.array([0.0, 0.0, 1.0])
-    assert grasp_posture(robot, checked, upright, x_star, params.desired_rotation, solver_starts(robot, 6))
+    rule = scenario.setup["grasp_reach_axis_deg"]  # the start rule's, not the pose itself
+    assert grasp_posture(robot, checked, upright, x_star, params.desired_rotation, solver_starts(robot, 6), 0.0, rule)
 
 
 def test_an_experiment_starts_the_arm_inside_its_limits() -> None:
