@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from fingerflow.robots.scene import Table
 from fingerflow.scenarios.spec import kinds, scenario_from_dict
-from fingerflow.scenarios.task import TASKS, Draw, Episode, Placement, Task, register, task_for
+from fingerflow.scenarios.task import COMMON_SETUP, TASKS, Draw, Episode, Placement, Task, register, task_for
 from fingerflow.scenarios.trial import run_trial
 
 
@@ -47,7 +47,8 @@ def toy() -> Any:
 def test_a_kind_defined_in_the_test_folder_runs_in_the_shared_loop(toy: Task, tmp_path: Path) -> None:
     assert "toy_still" in kinds() and task_for("toy_still") is toy
     scenario = scenario_from_dict({"kind": "toy_still", "duration": 0.3, "setup": {"pedestal_radius": 0.04}}, tmp_path)
-    assert scenario.setup == {"start_distance": [0.25, 0.35], "pedestal_radius": 0.04}
+    # the kind's own fields over every kind's start rule (COMMON_SETUP)
+    assert scenario.setup == {**COMMON_SETUP, "start_distance": [0.25, 0.35], "pedestal_radius": 0.04}
     StillOnAPedestal.ticks = 0
     row = run_trial(scenario, 0, tmp_path / "trajectories")
     assert row["simulated_s"] == pytest.approx(0.3, abs=0.002) and StillOnAPedestal.ticks == 300
