@@ -34,7 +34,7 @@ from fingerflow.controllers.params import CONTROL_RATE_HZ, IKParams, SequencePar
 from fingerflow.robots.load import available, load_spec
 from fingerflow.robots.scene import GraspObject
 from fingerflow.robots.spec import ARM_TRACKING, MOUNTS, RobotSpec
-from fingerflow.scenarios.task import COMMON_SETUP, TASKS, task_for
+from fingerflow.scenarios.task import COMMON_SETUP, SETUP_MAXIMA, TASKS, task_for
 from fingerflow.scenarios.tracker import TrackerParams
 
 from fingerflow._yaml import ConfigError, Fields, load_mapping
@@ -138,7 +138,7 @@ def _setup(kind: str, data: Any) -> dict[str, Any]:
         elif isinstance(default, int):
             out[key] = _whole(f, key, default, 1, 1000)
         else:
-            out[key] = f.number(key, default, minimum=0.0, maximum=180.0 if key == "grasp_reach_axis_deg" else None)
+            out[key] = f.number(key, default, minimum=0.0, maximum=SETUP_MAXIMA.get(key))
     f.done()
     return out
 

@@ -285,7 +285,9 @@ def _check_grasp_reach(robot: PinocchioRobot, scenario: Scenario, centre: FloatA
     ``setup.table_radius`` if, holding it, the robot passes within ``SUPPORT_CLEARANCE`` of the
     kind's support (checked once per scenario and process)."""
     support = task_for(scenario.kind).support(scenario, centre)
-    key = (scenario.name, repr((centre.tolist(), scenario.controller.finger_flow.desired_rotation.tolist(), support)))
+    rule = (scenario.setup["grasp_reach_axis_deg"], scenario.setup["grasp_reach_margin"])
+    pose = scenario.controller.finger_flow.desired_rotation.tolist()
+    key = (scenario.name, repr((centre.tolist(), pose, support, rule)))
     if key in _GRASP_CHECKED:
         return
     found = _grasp_posture_at(robot, scenario, centre, np.array([0.0, 0.0, 1.0]))

@@ -96,6 +96,7 @@ class Episode:
 # IK's 0.02 rad hold the pose itself, on which the 5 joints reach no place of the 0.9 m table
 # (docs/results.md, version 0.26.0, "The start rule held exactly").
 COMMON_SETUP: dict[str, float] = {"grasp_reach_axis_deg": 29.0, "grasp_reach_margin": 0.0}
+SETUP_MAXIMA: dict[str, float] = {"grasp_reach_axis_deg": 180.0}  # a number field's upper bound, if any
 
 
 class Task:

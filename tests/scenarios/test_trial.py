@@ -374,6 +374,8 @@ def test_the_start_rule_can_ask_for_the_grasp_pose_itself(tmp_path: Path) -> Non
     assert found is not None and found.axis_error_deg <= 0.4 and found.margin >= 0.02
     with pytest.raises(ConfigError, match=r"setup.grasp_reach_axis_deg"):
         scenario_from_dict({**shipped, "setup": {"grasp_reach_axis_deg": -1.0}}, tmp_path)
+    with pytest.raises(ConfigError, match=r"setup.grasp_reach_axis_deg.*181"):
+        scenario_from_dict({**shipped, "setup": {"grasp_reach_axis_deg": 181.0}}, tmp_path)
 
 
 @pytest.mark.parametrize(
